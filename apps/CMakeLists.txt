@@ -1,0 +1,21 @@
+# The application layer: scenes (TOML), output (HDF5, JSON), the run driver and the CLI.
+# Only wiring lives here; physics lives in mechanics/, electrics/ and coupling/.
+set(default_scene ${PROJECT_SOURCE_DIR}/data/scenes/default.toml)
+set(embedded_header ${CMAKE_CURRENT_BINARY_DIR}/generated/bearingsim/embedded_scene.hpp)
+add_custom_command(
+  OUTPUT ${embedded_header}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${default_scene} -DOUTPUT=${embedded_header}
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+  DEPENDS ${default_scene} ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+  COMMENT "Embedding the default scene")
+add_custom_target(bearingsim_embedded_scene DEPENDS ${embedded_header})
+
+bearingsim_add_library(app EXCLUDE "/main\\.cpp$"
+  PUBLIC bearingsim::coupling tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+         hdf5::hdf5 Threads::Threads)
+add_dependencies(bearingsim_app bearingsim_embedded_scene)
+target_include_directories(bearingsim_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(bearingsim_app PUBLIC BEARINGSIM_DATA_DIR="${BEARINGSIM_DATA_DIR}")
+
+add_executable(bearingsim main.cpp)
+target_link_libraries(bearingsim PRIVATE bearingsim::app CLI11::CLI11)

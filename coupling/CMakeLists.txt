@@ -1,0 +1,2 @@
+# Electromechanical coupling: sampling clock, contact loads -> Hertz areas -> network.
+bearingsim_add_library(coupling PUBLIC bearingsim::mechanics bearingsim::electrics)

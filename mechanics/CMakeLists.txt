@@ -1,0 +1,6 @@
+# Discrete-element mechanics: packings, contact law, integrators, the bearing model.
+set(mech_deps Eigen3::Eigen)
+if(OpenMP_CXX_FOUND)
+  list(APPEND mech_deps OpenMP::OpenMP_CXX)
+endif()
+bearingsim_add_library(mechanics PUBLIC ${mech_deps})

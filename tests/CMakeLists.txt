@@ -1,0 +1,23 @@
+# One GoogleTest binary per library folder; tests mirror the source folders.
+include(GoogleTest)
+function(bearingsim_add_test_suite folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target test_${folder})
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE
+    BEARINGSIM_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    BEARINGSIM_CLI="$<TARGET_FILE:bearingsim>")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+bearingsim_add_test_suite(mechanics bearingsim::mechanics)
+bearingsim_add_test_suite(electrics bearingsim::electrics)
+bearingsim_add_test_suite(coupling bearingsim::coupling)
+bearingsim_add_test_suite(apps bearingsim::app)
+if(TARGET test_apps)
+  add_dependencies(test_apps bearingsim)
+endif()
