@@ -1,0 +1,247 @@
+// The rigid-ring DEM bearing of MODEL §1: Z balls (3 DOF), Z cage elements (1 DOF on the
+// pitch circle) and the shaft (free to translate, turned at an imposed speed), between two
+// rings that are dense particle packings moved as rigid bodies: the outer ring fixed, the
+// inner ring carried by the shaft. Balls touch the rings' particles (micro-contacts) and the
+// cage elements; cage elements touch balls only.
+//
+// Layout: structure of arrays; each ball keeps, per race, a neighbour list of the race's
+// particles within a skin, built in the race's own frame (where its particles never move)
+// and rebuilt only when the ball has moved half a skin in that frame. The force kernel is a
+// template on the contact law and the enabled effects, chosen once at construction.
+#pragma once
+
+#include <array>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "mechanics/contact_law.hpp"
+#include "mechanics/packing.hpp"
+
+namespace bearingsim::mechanics {
+
+struct Material {
+  std::string name;
+  double youngs_modulus = 210e9;  // [Pa]
+  double poisson_ratio = 0.3;
+  double density = 7800.0;      // [kg/m³]
+  double conductivity = 5.8e7;  // [S/m] (used by the electrical coupling)
+};
+
+struct BearingGeometry {
+  int balls = 9;
+  double ball_radius = 0.0063;          // [m]
+  double cage_radius = 0.0042;          // [m]
+  double inner_race_radius = 0.024;     // [m]
+  double outer_race_radius = 0.0366;    // [m]
+  double inner_ring_thickness = 0.003;  // [m]
+  double outer_ring_thickness = 0.003;  // [m]
+  double depth = 0.01;                  // [m] depth l of the 2D slice
+  double clearance = 0.0;               // [m] diametral clearance Pd (Harris)
+  // The outer race grows by Pd/2, so that a centred ball has Pd/4 of play on each side.
+  double effective_outer_race_radius() const { return outer_race_radius + 0.5 * clearance; }
+  double pitch_radius() const { return 0.5 * (inner_race_radius + effective_outer_race_radius()); }
+  void validate() const;  // throws std::invalid_argument naming the bad field
+};
+
+// What runs. An effect that is off is not in the compiled kernel that runs.
+struct Effects {
+  bool friction = true;
+  bool damping = true;
+  bool gravity = false;
+  bool record_micro_contacts = true;
+};
+
+// Load and speed applied to the shaft, as functions of time.
+struct Drive {
+  double load_x = 0.0, load_y = -6000.0;  // [N] radial load Fr on the shaft
+  double load_ramp = 0.0;                 // [s] linear ramp of the load from t = 0
+  double speed = 0.0;                     // [rad/s] final shaft speed (counter-clockwise > 0)
+  double speed_start = 0.0;               // [s] when the speed ramp starts
+  double speed_ramp = 0.0;                // [s] ramp duration
+  double gravity = 9.81;                  // [m/s²] along −y, when the effect is on
+  double load_factor(double t) const;
+  double speed_at(double t) const;
+  double angle_at(double t) const;  // ∫ speed dt from 0
+};
+
+struct RigidBearingConfig {
+  BearingGeometry geometry;
+  Material ball_material, ring_material, cage_material;
+  ContactSettings contact;
+  Effects effects;
+  Drive drive;
+  double ball_phase = 0.0;        // [rad] ψ of ball 0, measured from the load direction
+  double shaft_extra_mass = 0.0;  // [kg] added to the inner ring's own mass
+  double neighbour_skin = 0.0;    // [m]; 0 = the ring particles' mean radius
+};
+
+enum RaceId : int { outer_race = 0, inner_race = 1 };
+
+struct MicroContact {
+  int ball = 0;
+  int race = 0;               // RaceId
+  int particle = 0;           // index in that ring's packing
+  double normal_force = 0.0;  // [N]
+  double x = 0.0, y = 0.0;    // [m] contact point, world frame
+};
+
+struct BallLoads {
+  std::vector<double> psi;      // [rad] from the load direction, in (−π, π]
+  std::vector<double> outer_Q;  // [N] radial load on the ball from the outer race
+  std::vector<double> inner_Q;  // [N] from the inner race
+  std::vector<int> outer_contacts, inner_contacts;  // micro-contacts per ball and race
+};
+
+struct EnergyBreakdown {
+  double kinetic = 0.0;    // [J] balls (translation and spin), cage, shaft translation
+  double potential = 0.0;  // [J] normal and tangential springs of all contacts
+  double total() const { return kinetic + potential; }
+};
+
+class RigidBearing {
+ public:
+  RigidBearing(const RigidBearingConfig& config, Packing outer_ring, Packing inner_ring);
+
+  // --- what an integrator needs -------------------------------------------------------
+  void set_time_step(double dt) { dt_ = dt; }
+  double time_step() const { return dt_; }
+  double time() const { return time_; }
+  long long steps() const { return steps_; }
+  void kick(double h);       // velocities += accelerations·h
+  void drift(double dt);     // positions += velocities·dt; time += dt; shaft pose updated
+  void update_neighbours();  // rebuild the lists of the balls that moved half a skin
+  void compute_forces();     // with the kernel chosen at construction
+  void count_step() { ++steps_; }
+
+  // The next compute_forces() also records per-ball loads and the micro-contact list.
+  void request_recording() { record_next_ = true; }
+
+  // --- sizes and constants ------------------------------------------------------------
+  int balls() const { return geometry_.balls; }
+  int cage_elements() const { return geometry_.balls; }
+  std::size_t ring_particles(int race) const { return ring_packing_[race].size(); }
+  const Packing& ring_packing(int race) const { return ring_packing_[race]; }
+  double ball_mass() const { return ball_mass_; }
+  double cage_mass() const { return cage_mass_; }
+  double shaft_mass() const { return shaft_mass_; }
+  // The explicit scheme's stable step from the stiffest spring and the lightest body,
+  // including damping and the number of simultaneous contacts (MODEL §5).
+  double critical_time_step() const { return critical_dt_; }
+  const RigidBearingConfig& config() const { return config_; }
+  const BearingGeometry& geometry() const { return geometry_; }
+
+  // --- state --------------------------------------------------------------------------
+  std::span<const double> ball_x() const { return ball_x_; }
+  std::span<const double> ball_y() const { return ball_y_; }
+  std::span<const double> ball_angle() const { return ball_angle_; }
+  std::span<const double> ball_spin() const { return ball_w_; }
+  std::span<const double> cage_angle() const { return cage_psi_; }  // ψ on the pitch circle
+  std::span<const double> cage_speed() const { return cage_w_; }    // [rad/s]
+  double mean_cage_speed() const;
+  double shaft_x() const { return shaft_x_; }
+  double shaft_y() const { return shaft_y_; }
+  double shaft_angle() const { return shaft_angle_; }
+  double shaft_speed() const { return shaft_w_; }
+  // Net force on the shaft (load + contacts) [N]: zero at static equilibrium.
+  double shaft_force_x() const { return shaft_fx_; }
+  double shaft_force_y() const { return shaft_fy_; }
+  double applied_load_x() const;
+  double applied_load_y() const;
+  // Shaft displacement along the load direction [m] (δr of the theory).
+  double shaft_deflection() const;
+
+  // Set by the last recording force evaluation.
+  const BallLoads& ball_loads() const { return ball_loads_; }
+  std::span<const MicroContact> micro_contacts() const { return micro_contacts_; }
+  double shaft_friction_torque() const { return shaft_torque_; }  // [N·m] from the last recording
+
+  EnergyBreakdown energy() const;
+  double ball_psi(int ball) const;  // ψ of a ball now [rad]
+
+  // A finite-state check for the watchdog: returns an empty string when all is well, else
+  // a description naming the element ("ball 3 left the bearing ...").
+  std::string check_state() const;
+
+  // Sets ball velocities (tests: energy conservation, impacts).
+  void set_ball_velocity(int ball, double vx, double vy, double spin);
+
+ private:
+  struct Race {
+    // The race layer of a ring: the particles a ball can reach, sorted by polar angle in
+    // the ring's own frame.
+    std::vector<double> local_x, local_y, radius, angle;
+    std::vector<int> packing_index;
+    std::vector<PairConstants> with_ball;  // contact constants for a ball on this particle
+    double max_radius = 0.0;
+    double window = 0.0;  // angular half-window of the neighbour search [rad]
+  };
+  struct NeighbourList {
+    std::vector<int> slot;                // indices into Race arrays
+    std::vector<double> tangential;       // contact history ut of each slot [m]
+    double built_x = 0.0, built_y = 0.0;  // ball position in the race's frame at build time
+    bool built = false;
+  };
+
+  void build_race(int race, double race_radius, bool particles_inside_race);
+  void rebuild_list(int race, int ball, double local_x, double local_y);
+  void ball_local(int race, int ball, double& lx, double& ly) const;
+  double estimate_critical_time_step() const;
+
+  template <class Law, bool kFriction, bool kDamping, bool kRecord>
+  void forces(const Law& law);
+  template <class Law>
+  double potential_energy(const Law& law) const;
+  void select_kernels();
+  template <class Law>
+  const Law& law_object() const {
+    if constexpr (std::is_same_v<Law, LinearLaw>)
+      return linear_;
+    else if constexpr (std::is_same_v<Law, HertzLaw>)
+      return hertz_;
+    else
+      return power_;
+  }
+
+  RigidBearingConfig config_;
+  BearingGeometry geometry_;
+  std::array<Packing, 2> ring_packing_;
+  std::array<Race, 2> races_;
+  std::array<std::vector<NeighbourList>, 2> lists_;
+  double skin_ = 0.0;
+  double mean_particle_radius_ = 0.0;
+
+  // Balls.
+  double ball_radius_ = 0.0, ball_mass_ = 0.0, ball_inertia_ = 0.0;
+  std::vector<double> ball_x_, ball_y_, ball_angle_, ball_vx_, ball_vy_, ball_w_;
+  std::vector<double> ball_fx_, ball_fy_, ball_torque_;
+  // Cage elements: position ψ on the pitch circle; they turn with the cage about the centre.
+  double cage_radius_ = 0.0, cage_mass_ = 0.0, cage_inertia_ = 0.0, pitch_radius_ = 0.0;
+  std::vector<double> cage_psi_, cage_w_, cage_torque_;
+  std::vector<std::array<double, 2>> cage_tangential_;  // ut with cage b−1 and cage b
+  PairConstants ball_cage_;
+  // Shaft (with the inner ring).
+  double shaft_mass_ = 0.0;
+  double shaft_x_ = 0.0, shaft_y_ = 0.0, shaft_vx_ = 0.0, shaft_vy_ = 0.0;
+  double shaft_fx_ = 0.0, shaft_fy_ = 0.0, shaft_angle_ = 0.0, shaft_w_ = 0.0;
+  double shaft_torque_ = 0.0;
+
+  double dt_ = 1e-8, time_ = 0.0;
+  long long steps_ = 0;
+  double critical_dt_ = 0.0;
+  bool record_next_ = false;
+
+  using Kernel = void (*)(RigidBearing&);
+  using EnergyKernel = double (*)(const RigidBearing&);
+  Kernel kernel_ = nullptr, recording_kernel_ = nullptr;
+  EnergyKernel energy_kernel_ = nullptr;
+  HertzLaw hertz_;
+  LinearLaw linear_;
+  PowerLaw power_;
+
+  BallLoads ball_loads_;
+  std::vector<MicroContact> micro_contacts_;
+};
+
+}  // namespace bearingsim::mechanics
