@@ -1,0 +1,116 @@
+#include "electrics/backend.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <mutex>
+
+namespace bearingsim::electrics {
+
+namespace detail {
+// Defined in each built-in backend's .cpp. Calling them from here is what keeps those
+// object files in a static-library link.
+std::unique_ptr<Backend> make_native_backend();
+std::unique_ptr<Backend> make_ngspice_shared_backend();
+std::unique_ptr<Backend> make_ngspice_batch_backend();
+}  // namespace detail
+
+namespace {
+
+struct Registry {
+  // The built-ins are in before anyone can look a name up or take one.
+  Registry()
+      : factories{{"native", detail::make_native_backend},
+                  {"ngspice", detail::make_ngspice_shared_backend},
+                  {"ngspice-batch", detail::make_ngspice_batch_backend}} {}
+  std::mutex mutex;
+  std::map<std::string, BackendFactory> factories;
+};
+
+// Function-local static: usable from other translation units' static initialisers.
+Registry& registry() {
+  static Registry instance;
+  return instance;
+}
+
+std::string joined_names(const std::map<std::string, BackendFactory>& factories) {
+  std::string text;
+  for (const auto& [name, factory] : factories) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+}  // namespace
+
+BackendError::BackendError(std::string backend, const std::string& message)
+    : std::runtime_error("electrics backend '" + backend + "': " + message),
+      backend_(std::move(backend)) {}
+
+template <class Scalar>
+Scalar Solution<Scalar>::source_current(std::string_view source_name) const {
+  auto found = source_currents.find(source_name);
+  if (found == source_currents.end())
+    throw std::out_of_range("electrics: no source named '" + std::string(source_name) +
+                            "' in the solution");
+  return found->second;
+}
+template struct Solution<double>;
+template struct Solution<std::complex<double>>;
+
+void register_backend(const std::string& name, BackendFactory factory) {
+  if (name.empty() || !factory)
+    throw std::invalid_argument("electrics: a backend needs a name and a factory");
+  Registry& r = registry();
+  std::lock_guard lock(r.mutex);
+  if (!r.factories.emplace(name, std::move(factory)).second)
+    throw std::invalid_argument("electrics: a backend named '" + name + "' is already registered");
+}
+
+std::unique_ptr<Backend> make_backend(const std::string& name) {
+  BackendFactory factory;
+  {
+    Registry& r = registry();
+    std::lock_guard lock(r.mutex);
+    auto found = r.factories.find(name);
+    if (found == r.factories.end())
+      throw std::invalid_argument("electrics: unknown backend '" + name +
+                                  "'; known backends: " + joined_names(r.factories));
+    factory = found->second;
+  }
+  // Outside the lock: a factory may be slow (ngspice starts its simulator) or re-enter.
+  return factory();
+}
+
+std::vector<std::string> backend_names() {
+  Registry& r = registry();
+  std::lock_guard lock(r.mutex);
+  std::vector<std::string> names;
+  for (const auto& entry : r.factories) names.push_back(entry.first);
+  return names;  // std::map keeps them sorted
+}
+
+double resistance_between(Backend& backend, const Network& network, NodeId a, NodeId b) {
+  network.node_name(a);  // an unknown node is an error, not an open circuit
+  network.node_name(b);
+  if (a == b) return 0.0;
+  const ResistanceProbe probe = make_resistance_probe(network, a, b, Analysis::dc);
+  if (!probe.connected) return std::numeric_limits<double>::infinity();
+  const DcSolution solution = backend.solve_dc(probe.network);
+  return solution.voltage(a) - solution.voltage(b);
+}
+
+double resistance_between(Backend& backend, const Network& network, std::string_view a,
+                          std::string_view b) {
+  return resistance_between(backend, network, network.node(a), network.node(b));
+}
+
+std::complex<double> impedance_between(Backend& backend, const Network& network, NodeId a, NodeId b,
+                                       double frequency_hz) {
+  network.node_name(a);
+  network.node_name(b);
+  if (a == b) return 0.0;
+  const ResistanceProbe probe = make_resistance_probe(network, a, b, Analysis::ac);
+  if (!probe.connected) return {std::numeric_limits<double>::infinity(), 0.0};
+  const AcSolution solution = backend.solve_ac(probe.network, frequency_hz);
+  return solution.voltage(a) - solution.voltage(b);
+}
+
+}  // namespace bearingsim::electrics

@@ -1,0 +1,102 @@
+// Solver backends for electrics::Network and the registry that builds them by name.
+//
+// Built-in backends:
+// - "native":        modified nodal analysis on Eigen sparse matrices (SparseLU), with the
+//                    symbolic analysis cached per topology: the per-sample workhorse;
+// - "ngspice":       libngspice in-process (one simulator per process, shared);
+// - "ngspice-batch": the `ngspice -b` executable on a netlist file.
+// All of them treat floating parts with find_floating (network.hpp), so they agree on every
+// network, floating or not.
+#pragma once
+
+#include <complex>
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "electrics/network.hpp"
+
+namespace bearingsim::electrics {
+
+// A solve that failed inside a backend (singular system, ngspice error, non-finite result).
+// Network-level problems are reported before any backend runs, as std::invalid_argument or
+// std::domain_error.
+class BackendError : public std::runtime_error {
+ public:
+  BackendError(std::string backend, const std::string& message);
+  const std::string& backend() const { return backend_; }
+
+ private:
+  std::string backend_;
+};
+
+template <class Scalar>
+struct Solution {
+  std::vector<Scalar> node_voltages;  // by NodeId; node_voltages[kGround] == 0
+  // Per node: no conducting path to ground; its voltage is relative to its island's lowest
+  // node (see find_floating), which reads 0.
+  std::vector<bool> floating;
+  // Current through every source, SPICE sign (from plus, through the source, to minus), by
+  // element name. For a current source it is its own value.
+  std::map<std::string, Scalar, std::less<>> source_currents;
+
+  Scalar voltage(NodeId node) const { return node_voltages.at(node); }
+  Scalar source_current(std::string_view source_name) const;
+};
+
+using DcSolution = Solution<double>;  // operating point, capacitors open
+struct AcSolution : Solution<std::complex<double>> {
+  double frequency_hz = 0.0;  // small-signal phasors at this frequency
+};
+
+// One instance serves one thread at a time (it caches per-topology work); instances are
+// independent, except that all "ngspice" instances share the process's one simulator and
+// take turns on it.
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+  virtual DcSolution solve_dc(const Network& network) = 0;
+  // Sources contribute their AC phasors only; frequency_hz must be finite and > 0.
+  virtual AcSolution solve_ac(const Network& network, double frequency_hz) = 0;
+};
+
+// --- registry (LAMMPS style: a factory per name, instances built from a string) -------
+
+using BackendFactory = std::function<std::unique_ptr<Backend>()>;
+
+// Throws std::invalid_argument if the name is taken.
+void register_backend(const std::string& name, BackendFactory factory);
+// Throws std::invalid_argument listing the known names if `name` is unknown.
+std::unique_ptr<Backend> make_backend(const std::string& name);
+std::vector<std::string> backend_names();  // sorted
+
+// For backends defined outside this library: a static object of this type in a .cpp that
+// the executable links directly registers the backend before main(). (The built-in
+// backends are registered explicitly instead, by make_backend itself, since a static
+// library drops object files nothing refers to, registration objects and all.)
+struct BackendRegistration {
+  BackendRegistration(const std::string& name, BackendFactory factory) {
+    register_backend(name, std::move(factory));
+  }
+};
+
+// --- measurements ---------------------------------------------------------------------
+
+// DC resistance between two nodes with every independent source zeroed (see
+// make_resistance_probe): +infinity when no conducting path joins them, 0 for a == b,
+// never NaN.
+double resistance_between(Backend& backend, const Network& network, NodeId a, NodeId b);
+double resistance_between(Backend& backend, const Network& network, std::string_view a,
+                          std::string_view b);
+
+// Impedance between two nodes at a frequency (capacitors conduct); complex infinity
+// (+inf, 0) when nothing joins them.
+std::complex<double> impedance_between(Backend& backend, const Network& network, NodeId a, NodeId b,
+                                       double frequency_hz);
+
+}  // namespace bearingsim::electrics

@@ -1,0 +1,173 @@
+#include "electrics/netlist.hpp"
+
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <set>
+#include <stdexcept>
+
+namespace bearingsim::electrics {
+
+namespace {
+
+// Lower case, [a-z0-9_] only; the rest becomes '_'.
+std::string sanitized(const std::string& name) {
+  std::string out;
+  out.reserve(name.size());
+  for (unsigned char c : name) out += std::isalnum(c) ? static_cast<char>(std::tolower(c)) : '_';
+  return out;
+}
+
+bool reserved(const std::string& name) {
+  static const std::set<std::string> names = {"gnd", "frequency", "time", "all"};
+  return names.contains(name);
+}
+
+// `candidate` if free, else candidate_2, candidate_3, ...; records the choice in `used`.
+std::string claim(std::string candidate, std::set<std::string>& used) {
+  std::string name = candidate;
+  for (int k = 2; used.contains(name); ++k) name = candidate + "_" + std::to_string(k);
+  used.insert(name);
+  return name;
+}
+
+char kind_letter(ElementKind kind) {
+  switch (kind) {
+    case ElementKind::resistor:
+      return 'r';
+    case ElementKind::capacitor:
+      return 'c';
+    case ElementKind::current_source:
+      return 'i';
+    case ElementKind::voltage_source:
+      return 'v';
+  }
+  return 'x';
+}
+
+// A comment stays one line: a newline in it would end the comment and start a card.
+std::string one_line(const std::string& text) {
+  std::string out = text;
+  for (char& c : out)
+    if (c == '\n' || c == '\r') c = ' ';
+  return out;
+}
+
+}  // namespace
+
+// Claims every candidate, those equal to their original name first: a name that is already
+// SPICE-safe keeps its exact spelling, and only the adjusted ones get suffixes.
+std::vector<std::string> claim_all(const std::vector<std::string>& originals,
+                                   const std::vector<std::string>& candidates,
+                                   std::set<std::string> used) {
+  std::vector<std::string> claimed(candidates.size());
+  for (bool exact : {true, false})
+    for (std::size_t k = 0; k < candidates.size(); ++k)
+      if ((candidates[k] == originals[k]) == exact) claimed[k] = claim(candidates[k], used);
+  return claimed;
+}
+
+SpiceNames spice_names(const Network& network) {
+  std::vector<std::string> originals, candidates;
+  for (NodeId node = 1; node < network.node_count(); ++node) {
+    originals.push_back(network.node_name(node));
+    std::string candidate = sanitized(originals.back());
+    if (!std::isalpha(static_cast<unsigned char>(candidate.front())) || reserved(candidate))
+      candidate = "n" + candidate;
+    candidates.push_back(std::move(candidate));
+  }
+  SpiceNames names;
+  names.nodes = claim_all(originals, candidates, {"0"});
+  names.nodes.insert(names.nodes.begin(), "0");
+
+  originals.clear();
+  candidates.clear();
+  for (const Element& e : network.elements()) {
+    originals.push_back(e.name);
+    std::string candidate = sanitized(e.name);
+    if (candidate.front() != kind_letter(e.kind)) candidate.insert(0, 1, kind_letter(e.kind));
+    candidates.push_back(std::move(candidate));
+  }
+  names.elements = claim_all(originals, candidates, {});  // their own name space
+  return names;
+}
+
+std::string spice_number(double value) {
+  // Shortest text that reads back to the same double.
+  std::array<char, 32> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  return std::string(buffer.data(), result.ptr);
+}
+
+std::vector<std::string> netlist_lines(const Network& network, const NetlistOptions& options) {
+  const SpiceNames names = spice_names(network);
+  std::vector<std::string> lines;
+  lines.push_back(one_line(options.title.empty() ? std::string("untitled") : options.title));
+  for (std::size_t k = 0; k < network.element_count(); ++k) {
+    const Element& e = network.element(k);
+    const std::string& card_name = names.elements[k];
+    std::string comment = one_line(e.comment);
+    if (card_name != e.name) {
+      comment += (comment.empty() ? "" : "; ") + std::string(to_string(e.kind)) + " '" +
+                 one_line(e.name) + "'";
+    }
+    const std::string terminals = names.nodes[e.plus] + " " + names.nodes[e.minus];
+    if (e.is_open()) {
+      lines.push_back("* " + card_name + " " + terminals + " omitted: open" +
+                      (comment.empty() ? "" : " (" + comment + ")"));
+      continue;
+    }
+    if (!comment.empty()) lines.push_back("* " + comment);
+    std::string card = card_name + " " + terminals + " ";
+    if (e.kind == ElementKind::resistor || e.kind == ElementKind::capacitor) {
+      card += spice_number(e.value);
+    } else {
+      card += "dc " + spice_number(e.value) + " ac " + spice_number(e.ac_magnitude) + " " +
+              spice_number(e.ac_phase_deg);
+    }
+    lines.push_back(std::move(card));
+  }
+  for (const std::string& card : options.cards) lines.push_back(card);
+  if (!options.control.empty()) {
+    lines.push_back(".control");
+    for (const std::string& line : options.control) lines.push_back(line);
+    lines.push_back(".endc");
+  }
+  lines.push_back(".end");
+  return lines;
+}
+
+std::string write_netlist(const Network& network, const NetlistOptions& options) {
+  std::string text;
+  for (const std::string& line : netlist_lines(network, options)) text += line + "\n";
+  return text;
+}
+
+std::string write_resistance_netlist(const Network& network, NodeId a, NodeId b,
+                                     const std::string& title) {
+  ResistanceProbe probe = make_resistance_probe(network, a, b, Analysis::dc);
+  const std::string pair = network.node_name(a) + " and " + network.node_name(b);
+  NetlistOptions options;
+  options.title = title;
+  if (!probe.connected) {
+    // Without a path the probe's current would have nowhere to go: leave it at 0 A.
+    probe.network.set_value(probe.source, 0.0);
+    options.control = {"echo \"resistance between " + one_line(pair) +
+                       ": infinite (no conducting path)\""};
+  } else {
+    const SpiceNames names = spice_names(probe.network);
+    auto voltage = [&](NodeId node) { return "v(" + names.nodes[node] + ")"; };
+    std::string expression = a == kGround ? "" : voltage(a);  // v(0) is no vector
+    if (b != kGround) {
+      expression += a == kGround ? "-" : " - ";
+      expression += voltage(b);
+    }
+    options.control = {"op", "option numdgt=15",
+                       "echo \"resistance between " + one_line(pair) + ", in ohm:\"",
+                       "let resistance = " + expression, "print resistance"};
+  }
+  return write_netlist(
+      with_floating_ties(probe.network, find_floating(probe.network, Analysis::dc)), options);
+}
+
+}  // namespace bearingsim::electrics

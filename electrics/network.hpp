@@ -1,0 +1,157 @@
+// Linear electrical networks: named nodes, R/C elements and independent sources.
+//
+// A Network only describes a circuit; backends (backend.hpp) solve it. The topology (which
+// elements join which nodes) is fixed once an element is added, while values change in place
+// (set_value), because the bearing's network keeps its pattern while its ball resistances
+// change every sample, and the solvers cache work that depends on the pattern only.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+namespace bearingsim::electrics {
+
+using NodeId = std::size_t;
+inline constexpr NodeId kGround = 0;  // node 0, named "0", the reference of every voltage
+
+enum class ElementKind { resistor, capacitor, current_source, voltage_source };
+
+// Which solve a connectivity question is asked for: capacitors are open at DC and conduct
+// (admittance jωC) in an AC solve.
+enum class Analysis { dc, ac };
+
+const char* to_string(ElementKind kind);
+
+// One two-terminal element. Signs follow SPICE, so that netlists read the same:
+// - voltage source: v(plus) - v(minus) = value;
+// - current source: `value` amperes flow from `plus` through the source to `minus`, i.e. the
+//   source draws current out of `plus` and delivers it into `minus`;
+// - the current reported for a source flows from `plus` through the source to `minus`.
+struct Element {
+  ElementKind kind;
+  std::string name;  // unique within the network
+  NodeId plus;
+  NodeId minus;
+  // Ohm (resistor; +infinity = open, i.e. no element), farad (capacitor; 0 = open),
+  // ampere or volt (sources, DC value).
+  double value;
+  double ac_magnitude = 0.0;  // sources only: the AC phasor, magnitude ...
+  double ac_phase_deg = 0.0;  // ... and phase in degrees
+  std::string comment;        // free text carried into netlists ("ball 3, inner race")
+
+  // An element that carries no current whatever the voltages: an open resistor or a zero
+  // capacitor. Kept in the network (its pattern does not change) but conducts nothing.
+  bool is_open() const;
+};
+
+class Network {
+ public:
+  Network();  // just the ground node "0"
+
+  // Nodes. Names are free text (the netlist writer makes SPICE-safe names from them).
+  NodeId add_node(const std::string& name);     // throws if the name exists
+  NodeId node(std::string_view name) const;     // throws std::out_of_range if unknown
+  NodeId node_or_add(const std::string& name);  // get-or-create, as a netlist does
+  bool has_node(std::string_view name) const;
+  std::size_t node_count() const { return node_names_.size(); }  // including ground
+  const std::string& node_name(NodeId id) const;
+
+  // Elements; each returns the element's index. Node ids must exist; the name-based
+  // overloads create missing nodes. Throws std::invalid_argument on a bad value, a duplicate
+  // name, an element joining a node to itself, or a loop made only of voltage sources
+  // (which no solver can resolve).
+  std::size_t add_resistor(const std::string& name, NodeId a, NodeId b, double ohms,
+                           std::string comment = {});
+  std::size_t add_capacitor(const std::string& name, NodeId a, NodeId b, double farads,
+                            std::string comment = {});
+  std::size_t add_current_source(const std::string& name, NodeId plus, NodeId minus,
+                                 double dc_amperes, double ac_magnitude = 0.0,
+                                 double ac_phase_deg = 0.0, std::string comment = {});
+  std::size_t add_voltage_source(const std::string& name, NodeId plus, NodeId minus,
+                                 double dc_volts, double ac_magnitude = 0.0,
+                                 double ac_phase_deg = 0.0, std::string comment = {});
+  std::size_t add_resistor(const std::string& name, const std::string& a, const std::string& b,
+                           double ohms, std::string comment = {});
+  std::size_t add_capacitor(const std::string& name, const std::string& a, const std::string& b,
+                            double farads, std::string comment = {});
+  std::size_t add_current_source(const std::string& name, const std::string& plus,
+                                 const std::string& minus, double dc_amperes,
+                                 double ac_magnitude = 0.0, double ac_phase_deg = 0.0,
+                                 std::string comment = {});
+  std::size_t add_voltage_source(const std::string& name, const std::string& plus,
+                                 const std::string& minus, double dc_volts,
+                                 double ac_magnitude = 0.0, double ac_phase_deg = 0.0,
+                                 std::string comment = {});
+
+  // Values change in place; the topology never does. Validated like the add_* functions.
+  void set_value(std::size_t element, double value);
+  void set_ac(std::size_t element, double magnitude, double phase_deg);  // sources only
+
+  std::size_t element_count() const { return elements_.size(); }
+  const Element& element(std::size_t index) const;
+  std::span<const Element> elements() const { return elements_; }
+  std::size_t element_index(std::string_view name) const;  // throws std::out_of_range
+  bool has_element(std::string_view name) const;
+
+ private:
+  std::size_t add_element(Element element);
+  void check_node(NodeId id, const std::string& element_name) const;
+
+  std::vector<std::string> node_names_;
+  std::unordered_map<std::string, NodeId> node_ids_;
+  std::vector<Element> elements_;
+  std::unordered_map<std::string, std::size_t> element_ids_;
+};
+
+// --- floating parts -------------------------------------------------------------------
+//
+// A node whose potential nothing fixes (no path to ground through conducting elements:
+// finite resistors, voltage sources, and capacitors in an AC solve; current sources never
+// conduct) makes every nodal matrix singular. The one treatment, shared by all backends so
+// that they agree to the last digit: each such "floating island" (a connected group of
+// floating nodes, possibly a single node touching nothing) is referenced to ground through
+// its lowest-numbered node by a tie of 1 S. The tie carries no current, because nothing else
+// joins the island to the rest (find_floating throws if a current source drives a net
+// current into an island: its potential would be infinite), so the island's voltages are
+// its true voltages relative to that node, and the rest of the network is unchanged.
+
+struct FloatingReport {
+  std::vector<std::size_t> component;  // per node: label of its conductive component
+  std::vector<bool> floating;          // per node: true when it has no path to ground
+  std::vector<NodeId> ties;            // the reference node of each floating island
+
+  bool any_floating() const { return !ties.empty(); }
+  bool connected(NodeId a, NodeId b) const { return component.at(a) == component.at(b); }
+};
+
+inline constexpr double kFloatingTieOhms = 1.0;
+
+// Throws std::domain_error when a current source drives a net current into an island.
+FloatingReport find_floating(const Network& network, Analysis analysis);
+
+// The network with one tie resistor (kFloatingTieOhms, to ground) appended per floating
+// island: a copy that any solver, ngspice included, solves without a singular matrix.
+// Node and element indices of `network` are unchanged in the copy.
+Network with_floating_ties(const Network& network, const FloatingReport& report);
+
+// --- resistance probes ----------------------------------------------------------------
+
+// The network in which "the resistance between a and b" is a DC solve: every independent
+// source is zeroed (voltage sources become shorts, current sources opens, as for a Thevenin
+// resistance) and a 1 A source drives current into `a` and out of `b`; then
+// R = v(a) - v(b). The same probe, with a 1 A AC magnitude, gives the impedance.
+struct ResistanceProbe {
+  Network network;
+  std::size_t source;  // index of the probe current source in `network`
+  NodeId a;
+  NodeId b;
+  bool connected;  // false: a and b in different conductive components (R = +infinity)
+};
+ResistanceProbe make_resistance_probe(const Network& network, NodeId a, NodeId b,
+                                      Analysis analysis = Analysis::dc);
+
+}  // namespace bearingsim::electrics
