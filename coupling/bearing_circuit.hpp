@@ -1,0 +1,83 @@
+// The bearing as an electrical network, sampled on its own clock (MODEL §6-7): at each
+// sample the balls' micro-contact loads become spots, the conduction law sets the network's
+// values, and a backend gives the resistance between the inner and the outer ring.
+//
+// The clocks follow preCICE: the mechanical solver steps at dt, the coupling window is the
+// sampling period (the contact loads of a sample are held over its window), and output
+// frames have their own interval. The coupling is one-way (electrics does not act back on
+// mechanics); a two-way scheme would exchange data at the same window boundaries.
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "coupling/conduction_law.hpp"
+#include "coupling/contact_spots.hpp"
+#include "electrics/backend.hpp"
+#include "electrics/network.hpp"
+
+namespace bearingsim::coupling {
+
+// Samples at t_k = k/rate, each on the mechanical step nearest to it.
+class SamplingClock {
+ public:
+  SamplingClock(double rate_hz, double dt);
+  double rate_hz() const { return rate_; }
+  double period_s() const { return 1.0 / rate_; }
+  long long step_of_sample(long long k) const { return std::llround(double(k) / rate_ / dt_); }
+  bool is_sample_step(long long step) const;
+
+ private:
+  double rate_, dt_;
+};
+
+struct ElectricalSample {
+  long long step = 0;
+  double time = 0.0;
+  double resistance = 0.0;  // [Ω] between the rings; +inf when no ball conducts
+  int conducting_balls = 0;
+  std::vector<double> ball_resistance;  // [Ω] per ball, +inf when it does not conduct
+  bool open() const { return !std::isfinite(resistance); }
+};
+
+class BearingCircuit {
+ public:
+  BearingCircuit(int balls, std::unique_ptr<ConductionLaw> law,
+                 std::unique_ptr<electrics::Backend> backend, SpotCalculator spots);
+
+  // One sample from the micro-contacts of the current mechanical state. Backend failures
+  // throw electrics::BackendError naming the backend.
+  ElectricalSample sample(std::span<const mechanics::MicroContact> contacts, long long step,
+                          double time);
+
+  const electrics::Network& network() const { return network_; }
+  electrics::NodeId inner_node() const { return inner_; }
+  const ConductionLaw& law() const { return *law_; }
+  electrics::Backend& backend() { return *backend_; }
+  const std::vector<BallSpots>& spots() const { return spots_; }
+  // A standalone SPICE netlist of the network as last sampled; `ngspice -b` prints R.
+  std::string netlist(const std::string& title) const;
+
+ private:
+  int balls_;
+  std::unique_ptr<ConductionLaw> law_;
+  std::unique_ptr<electrics::Backend> backend_;
+  SpotCalculator calculator_;
+  electrics::Network network_;
+  electrics::NodeId inner_ = 0;
+  std::vector<BallSpots> spots_;
+};
+
+// One-sided amplitude spectrum of a uniformly sampled signal: mean removed, Hann window,
+// amplitudes corrected for the window's coherent gain (a sine of amplitude A reads A).
+struct Spectrum {
+  std::vector<double> frequency_hz, amplitude;
+};
+Spectrum amplitude_spectrum(std::span<const double> samples, double rate_hz);
+// The `count` strongest local maxima above min_hz, strongest first.
+std::vector<double> spectrum_peaks(const Spectrum& spectrum, int count, double min_hz = 0.0);
+
+}  // namespace bearingsim::coupling

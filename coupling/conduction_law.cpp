@@ -1,0 +1,144 @@
+#include "coupling/conduction_law.hpp"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <stdexcept>
+
+namespace bearingsim::coupling {
+namespace {
+
+constexpr double open = std::numeric_limits<double>::infinity();
+
+class PaperLaw final : public ConductionLaw {
+ public:
+  explicit PaperLaw(const ConductionParameters& p) : p_(p) {}
+  std::string name() const override { return "paper"; }
+  void build(electrics::Network& net, electrics::NodeId inner, int balls) override {
+    elements_.clear();
+    for (int k = 0; k < balls; ++k)
+      elements_.push_back(net.add_resistor(
+          "ball" + std::to_string(k), inner, 0, open,
+          "ball " + std::to_string(k) + ": inner race to outer race (paper eq. 9)"));
+  }
+  void update(electrics::Network& net, const std::vector<BallSpots>& spots,
+              std::vector<double>& r) override {
+    r.assign(spots.size(), open);
+    for (std::size_t k = 0; k < spots.size(); ++k) {
+      if (spots[k].touches_both())
+        r[k] = paper_ball_resistance(spots[k].inner_total(), spots[k].outer_total(),
+                                     p_.conductivity, p_.ball_radius, p_.spot_angle);
+      net.set_value(elements_[k], r[k]);
+    }
+  }
+
+ private:
+  ConductionParameters p_;
+  std::vector<std::size_t> elements_;
+};
+
+class HolmLaw final : public ConductionLaw {
+ public:
+  explicit HolmLaw(const ConductionParameters& p) : p_(p) {}
+  std::string name() const override { return "holm"; }
+  void build(electrics::Network& net, electrics::NodeId inner, int balls) override {
+    inner_elements_.clear();
+    outer_elements_.clear();
+    for (int k = 0; k < balls; ++k) {
+      const std::string ball = "ball" + std::to_string(k);
+      const auto node = net.add_node(ball);
+      inner_elements_.push_back(
+          net.add_resistor("inner_" + ball, inner, node, open,
+                           "ball " + std::to_string(k) + ": inner race spots (Holm)"));
+      outer_elements_.push_back(
+          net.add_resistor("outer_" + ball, node, 0, open,
+                           "ball " + std::to_string(k) + ": outer race spots (Holm)"));
+    }
+  }
+  void update(electrics::Network& net, const std::vector<BallSpots>& spots,
+              std::vector<double>& r) override {
+    r.assign(spots.size(), open);
+    for (std::size_t k = 0; k < spots.size(); ++k) {
+      // Both contacts of a ball that touches one race only are left open: it carries no
+      // current, and its node is then not left hanging on a single resistor.
+      double ri = open, ro = open;
+      if (spots[k].touches_both()) {
+        ri = holm_contact_resistance(spots[k].inner_areas, p_.conductivity);
+        ro = holm_contact_resistance(spots[k].outer_areas, p_.conductivity);
+        r[k] = ri + ro;
+      }
+      net.set_value(inner_elements_[k], ri);
+      net.set_value(outer_elements_[k], ro);
+    }
+  }
+
+ private:
+  ConductionParameters p_;
+  std::vector<std::size_t> inner_elements_, outer_elements_;
+};
+
+struct Registry {
+  std::mutex mutex;
+  std::map<std::string, ConductionLawFactory> factories;
+};
+
+Registry& registry() {
+  static Registry r;
+  static std::once_flag builtins;
+  std::call_once(builtins, [] {
+    r.factories["paper"] = [](const ConductionParameters& p) {
+      return std::make_unique<PaperLaw>(p);
+    };
+    r.factories["holm"] = [](const ConductionParameters& p) {
+      return std::make_unique<HolmLaw>(p);
+    };
+  });
+  return r;
+}
+
+}  // namespace
+
+double paper_ball_resistance(double inner_area, double outer_area, double conductivity,
+                             double ball_radius, double spot_angle) {
+  if (inner_area <= 0.0 || outer_area <= 0.0 || conductivity <= 0.0) return open;
+  const double volume = 4.0 / 3.0 * std::numbers::pi * ball_radius * ball_radius * ball_radius;
+  return 2.0 * volume * (1.0 - std::cos(spot_angle)) / (conductivity * inner_area * outer_area);
+}
+
+double holm_contact_resistance(const std::vector<double>& spot_areas, double conductivity) {
+  double conductance = 0.0;
+  for (double s : spot_areas)
+    if (s > 0.0) conductance += 2.0 * conductivity * std::sqrt(s / std::numbers::pi);
+  return conductance > 0.0 ? 1.0 / conductance : open;
+}
+
+void register_conduction_law(const std::string& name, ConductionLawFactory factory) {
+  Registry& r = registry();
+  std::lock_guard lock(r.mutex);
+  r.factories[name] = std::move(factory);
+}
+
+std::unique_ptr<ConductionLaw> make_conduction_law(const std::string& name,
+                                                   const ConductionParameters& parameters) {
+  Registry& r = registry();
+  std::lock_guard lock(r.mutex);
+  auto it = r.factories.find(name);
+  if (it == r.factories.end()) {
+    std::string known;
+    for (const auto& [n, f] : r.factories) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown conduction law '" + name + "' (known: " + known + ")");
+  }
+  return it->second(parameters);
+}
+
+std::vector<std::string> conduction_law_names() {
+  Registry& r = registry();
+  std::lock_guard lock(r.mutex);
+  std::vector<std::string> names;
+  for (const auto& [n, f] : r.factories) names.push_back(n);
+  return names;
+}
+
+}  // namespace bearingsim::coupling
