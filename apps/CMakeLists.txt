@@ -14,7 +14,7 @@ bearingsim_add_library(app EXCLUDE "/main\\.cpp$"
   PUBLIC bearingsim::coupling tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
          hdf5::hdf5 Threads::Threads)
 add_dependencies(bearingsim_app bearingsim_embedded_scene)
-target_include_directories(bearingsim_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(bearingsim_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(bearingsim_app PUBLIC BEARINGSIM_DATA_DIR="${BEARINGSIM_DATA_DIR}")
 
 add_executable(bearingsim main.cpp)

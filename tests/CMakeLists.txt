@@ -11,7 +11,9 @@ function(bearingsim_add_test_suite folder)
   target_compile_definitions(${target} PRIVATE
     BEARINGSIM_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     BEARINGSIM_CLI="$<TARGET_FILE:bearingsim>")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Tests share one packing cache in the build tree (packings are made once per geometry).
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "BEARINGSIM_CACHE=${CMAKE_BINARY_DIR}/packing-cache")
 endfunction()
 
 bearingsim_add_test_suite(mechanics bearingsim::mechanics)

@@ -1,0 +1,167 @@
+// bearingsim: the command line. It only wires: scenes, the run driver and the outputs.
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "run/run.hpp"
+#include "run/sweep.hpp"
+#include "scene/scene.hpp"
+
+namespace app = bearingsim::app;
+
+namespace {
+
+app::Scene load(const std::string& path, const std::vector<std::string>& overrides) {
+  if (path.empty()) return app::Scene::embedded_default(overrides);
+  return app::Scene::from_file(path, overrides);
+}
+
+int fail(int code, const std::string& message) {
+  std::fprintf(stderr, "bearingsim: error: %s\n", message.c_str());
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"bearingsim: electromechanical DEM simulation of a rolling bearing"};
+  cli.require_subcommand(1);
+
+  std::string scene_path, out_dir = "out";
+  std::vector<std::string> overrides;
+  bool quiet = false;
+
+  CLI::App* run = cli.add_subcommand("run", "Run a scene (no SCENE: the embedded default scene)");
+  run->add_option("scene", scene_path, "Scene file (TOML)");
+  run->add_option("--out", out_dir, "Output folder (results.h5, summary.json, scene.toml)")
+      ->capture_default_str();
+  run->add_option("--set", overrides, "Override a scene key: --set load.Fr=-4000")->take_all();
+  run->add_flag("--quiet,-q", quiet, "No progress on stderr");
+  std::string electrical, netlists_dir;
+  run->add_option("--electrical", electrical,
+                  "Electrical backend: native, ngspice, ngspice-batch (electrical.backend)");
+  run->add_option("--netlists", netlists_dir,
+                  "Write one SPICE netlist per electrical sample into this folder "
+                  "(interval: electrical.netlists_from/_to)");
+
+  CLI::App* netlist = cli.add_subcommand(
+      "netlist", "Run a scene to time T and write the bearing's network then as a SPICE netlist");
+  double netlist_at = -1.0;
+  std::string netlist_out;
+  netlist->add_option("scene", scene_path, "Scene file (TOML)");
+  netlist->add_option("--at", netlist_at, "Time [s] of the network")->required();
+  netlist->add_option("--out", netlist_out, "Netlist file (.cir)")->required();
+  netlist->add_option("--set", overrides, "Override a scene key")->take_all();
+  netlist->add_option("--electrical", electrical, "Electrical backend used while running");
+  netlist->add_flag("--quiet,-q", quiet, "No progress on stderr");
+
+  CLI::App* sweep = cli.add_subcommand(
+      "sweep", "Run a scene once per value of the varied keys; tabulate the summaries");
+  std::vector<std::string> vary;
+  sweep->add_option("scene", scene_path, "Scene file (TOML)");
+  sweep->add_option("--vary", vary, "KEY=V1,V2,... (several: every combination)")
+      ->required()
+      ->take_all();
+  sweep
+      ->add_option("--out", out_dir, "Output folder (one subfolder per run, sweep.csv, sweep.json)")
+      ->capture_default_str();
+  sweep->add_option("--set", overrides, "Override a scene key")->take_all();
+  sweep->add_option("--electrical", electrical, "Electrical backend");
+  sweep->add_flag("--quiet,-q", quiet, "No progress on stderr");
+
+  CLI::App* keys = cli.add_subcommand("keys", "List every scene key with its default and unit");
+  bool markdown = false;
+  keys->add_flag("--markdown", markdown, "As the Markdown table of data/scenes/README.md");
+
+  CLI::App* show = cli.add_subcommand("scene", "Print a scene with every default filled in");
+  show->add_option("scene", scene_path, "Scene file (TOML)");
+  show->add_option("--set", overrides, "Override a scene key")->take_all();
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(app::exit_bad_input, e.what());
+  }
+
+  try {
+    if (*keys) {
+      if (markdown) {
+        std::cout << app::scene_keys_markdown();
+      } else {
+        for (const auto& k : app::scene_keys())
+          std::cout << k.key << " = " << k.default_text << "  [" << k.unit << "]  " << k.doc
+                    << "\n";
+      }
+      return 0;
+    }
+    if (*show) {
+      std::cout << load(scene_path, overrides).effective_toml();
+      return 0;
+    }
+    if (!electrical.empty()) overrides.push_back("electrical.backend=" + electrical);
+    if (*sweep) {
+      std::vector<app::Variation> variations;
+      for (const auto& v : vary) variations.push_back(app::parse_variation(v));
+      app::SweepOptions options;
+      options.out_dir = out_dir;
+      options.quiet = quiet;
+      return app::run_sweep(scene_path, overrides, variations, options);
+    }
+    if (*netlist) {
+      if (!(netlist_at >= 0.0)) return fail(app::exit_bad_input, "--at must be >= 0");
+      overrides.push_back("time.duration=" + std::to_string(std::max(netlist_at, 1e-12)));
+      overrides.push_back("output.snapshots=[]");  // the scene's may lie beyond T
+      const app::Scene scene = load(scene_path, overrides);
+      // The run's own output is a by-product here: it goes to a scratch folder.
+      const auto scratch = std::filesystem::temp_directory_path() /
+                           ("bearingsim_netlist_" + std::to_string(getpid()));
+      app::RunOptions options;
+      options.out_dir = scratch;
+      options.quiet = quiet;
+      options.final_netlist = netlist_out;
+      if (!scene.boolean("effects.electrical"))
+        return fail(app::exit_bad_input, "netlist: the scene has effects.electrical = false");
+      app::RunOutcome outcome;
+      try {
+        outcome = app::run_scene(scene, options);
+      } catch (...) {
+        std::filesystem::remove_all(scratch);
+        throw;
+      }
+      std::filesystem::remove_all(scratch);
+      if (outcome.status != "complete") return fail(outcome.exit_code, outcome.error);
+      if (!quiet) std::fprintf(stderr, "bearingsim: netlist written to %s\n", netlist_out.c_str());
+      return 0;
+    }
+    if (*run) {
+      const app::Scene scene = load(scene_path, overrides);
+      app::RunOptions options;
+      options.out_dir = out_dir;
+      options.quiet = quiet;
+      if (!netlists_dir.empty()) options.netlists_dir = netlists_dir;
+      const app::RunOutcome outcome = app::run_scene(scene, options);
+      if (outcome.status == "failed") return fail(outcome.exit_code, outcome.error);
+      if (outcome.status == "interrupted")
+        std::fprintf(stderr, "bearingsim: interrupted; the output written so far is in %s\n",
+                     out_dir.c_str());
+      else if (!quiet)
+        std::fprintf(stderr, "bearingsim: done; results in %s\n", out_dir.c_str());
+      return outcome.exit_code;
+    }
+  } catch (const app::SceneError& e) {
+    return fail(app::exit_bad_input, e.what());
+  } catch (const std::invalid_argument& e) {
+    return fail(app::exit_bad_input, e.what());
+  } catch (const std::exception& e) {
+    return fail(app::exit_run_failed, e.what());
+  }
+  return 0;
+}

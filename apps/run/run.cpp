@@ -1,0 +1,612 @@
+#include "run/run.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "coupling/bearing_circuit.hpp"
+#include "electrics/backend.hpp"
+#include "mechanics/ball_race_law.hpp"
+#include "mechanics/integrator.hpp"
+#include "mechanics/theory.hpp"
+#include "output/h5file.hpp"
+#include "output/json_file.hpp"
+#include "run/progress.hpp"
+#include "run/setup.hpp"
+
+namespace bearingsim::app {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+using mechanics::RigidBearing;
+using nlohmann::json;
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig);
+}
+
+// Installs SIGINT/SIGTERM handlers for the run's lifetime: the loop then stops cleanly and
+// keeps what it wrote.
+struct SignalGuard {
+  struct sigaction old_int {
+  }, old_term{};
+  SignalGuard() {
+    g_signal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+double loaded_threshold(double Fr) {
+  return 1e-3 * std::max(1.0, std::abs(Fr));
+}
+
+// One instant of the load distribution, as the summary holds it.
+json load_distribution_json(const RigidBearing& bearing, double t, double Fr) {
+  const auto& loads = bearing.ball_loads();
+  std::vector<int> order(loads.psi.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return loads.psi[a] < loads.psi[b]; });
+  json psi = json::array(), Q = json::array(), balls = json::array(), contacts = json::array();
+  double qmax = 0.0, psi_max = 0.0;
+  int loaded = 0;
+  for (int b : order) {
+    psi.push_back(loads.psi[b] * 180.0 / pi);
+    Q.push_back(loads.outer_Q[b]);
+    balls.push_back(b);
+    contacts.push_back(json::array({loads.inner_contacts[b], loads.outer_contacts[b]}));
+    if (loads.outer_Q[b] > qmax) {
+      qmax = loads.outer_Q[b];
+      psi_max = loads.psi[b] * 180.0 / pi;
+    }
+    if (loads.outer_Q[b] > loaded_threshold(Fr)) ++loaded;
+  }
+  return {{"t_s", t},
+          {"psi_deg", psi},
+          {"Q_N", Q},
+          {"ball", balls},
+          {"Qmax_N", qmax},
+          {"psi_at_Qmax_deg", psi_max},
+          {"loaded_balls", loaded},
+          {"micro_contacts_inner_outer", contacts}};
+}
+
+json theory_json(const RigidBearing& bearing, const RunPlan& plan) {
+  const auto& loads = bearing.ball_loads();
+  const double Fr = std::hypot(plan.bearing.drive.load_x, plan.bearing.drive.load_y);
+  const double N = plan.bearing.contact.exponent_used();
+  const double Pd = plan.bearing.geometry.clearance;
+  const double deflection = bearing.shaft_deflection();
+  json j;
+  if (Pd > 0.0 && deflection <= 0.0) {
+    j = {{"Qmax_N", nullptr}, {"epsilon", nullptr}, {"N", N}, {"note", "no deflection yet"}};
+    return j;
+  }
+  const auto t = mechanics::rigid_ring_theory(loads.psi, Fr, N, Pd, deflection);
+  std::vector<int> order(loads.psi.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return loads.psi[a] < loads.psi[b]; });
+  json Q = json::array();
+  for (int b : order) Q.push_back(t.Q[b]);
+  j = {{"Qmax_N", t.Qmax},
+       {"epsilon", t.epsilon},
+       {"N", N},
+       {"Q_N", Q},
+       {"loaded_balls", t.loaded_balls},
+       {"continuous_Qmax_N",
+        Fr / (plan.bearing.geometry.balls * mechanics::radial_integral(t.epsilon, N))},
+       {"radial_deflection_m", deflection}};
+  return j;
+}
+
+std::string rate_text(double element_steps_per_s) {
+  std::ostringstream os;
+  os.precision(3);
+  os << element_steps_per_s / 1e6 << " M element-steps/s";
+  return os.str();
+}
+
+}  // namespace
+
+double peak_rss_mb() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const RunPlan plan = plan_run(scene);
+  auto integrator = [&] {
+    try {
+      return mechanics::make_integrator(plan.integrator);
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(std::string("time.integrator: ") + e.what());
+    }
+  }();
+
+  // Making a packing takes seconds; reading one from the cache does not.
+  const bool cached = std::filesystem::exists(
+                          mechanics::packing_cache_file(plan.outer_packing, plan.packing_cache)) &&
+                      std::filesystem::exists(
+                          mechanics::packing_cache_file(plan.inner_packing, plan.packing_cache));
+  if (!options.quiet && !cached)
+    std::fprintf(stderr, "bearingsim: packing the rings (%d + %d particles; cached in %s)\n",
+                 plan.outer_packing.particle_count, plan.inner_packing.particle_count,
+                 plan.packing_cache.string().c_str());
+  const auto pack_start = std::chrono::steady_clock::now();
+  RingPackings rings = make_ring_packings(plan);
+  const double packing_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
+  const std::size_t outer_n = rings.outer.size(), inner_n = rings.inner.size();
+  std::unique_ptr<RigidBearing> bearing_ptr;
+  try {
+    bearing_ptr = std::make_unique<RigidBearing>(plan.bearing, std::move(rings.outer),
+                                                 std::move(rings.inner));
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(e.what());
+  }
+  RigidBearing& bearing = *bearing_ptr;
+  const double dt_critical = bearing.critical_time_step();
+  if (plan.dt > dt_critical) {
+    std::ostringstream os;
+    os << "time.dt: " << plan.dt << " s is above this scene's stable limit " << dt_critical
+       << " s (explicit scheme; lower time.dt)";
+    throw SceneError(os.str());
+  }
+
+  // --- electrical coupling ------------------------------------------------------------
+  std::optional<coupling::SamplingClock> clock;
+  std::unique_ptr<coupling::BearingCircuit> circuit;
+  if (plan.electrical.enabled) {
+    const auto& el = plan.electrical;
+    std::unique_ptr<electrics::Backend> backend;
+    try {
+      backend = electrics::make_backend(el.backend);
+    } catch (const std::exception& e) {
+      throw SceneError(std::string("electrical.backend: ") + e.what());
+    }
+    coupling::ConductionParameters parameters{el.conductivity, plan.bearing.geometry.ball_radius,
+                                              el.spot_angle};
+    circuit = std::make_unique<coupling::BearingCircuit>(
+        bearing.balls(), coupling::make_conduction_law(el.model, parameters), std::move(backend),
+        coupling::SpotCalculator(plan.bearing.geometry.ball_radius, plan.bearing.ball_material,
+                                 plan.bearing.ring_material,
+                                 bearing.ring_packing(mechanics::outer_race).radius,
+                                 bearing.ring_packing(mechanics::inner_race).radius));
+    clock.emplace(el.sample_rate, plan.dt);
+  }
+
+  // --- output: nothing is written before the scene has been accepted -----------------
+  std::filesystem::create_directories(options.out_dir);
+  {
+    std::ofstream scene_out(options.out_dir / "scene.toml");
+    scene_out << "# The scene as it ran (" << scene.origin() << ", with every default)\n"
+              << scene.effective_toml();
+  }
+  std::filesystem::remove(options.out_dir / "summary.json");
+  const int Z = bearing.balls();
+  output::H5File file = output::H5File::create(options.out_dir / "results.h5");
+  file.set_attribute("/", "status", "running");
+  file.set_attribute("/", "program", "bearingsim");
+  file.set_attribute("/", "scene", scene.effective_toml());
+  file.set_attribute("/", "scene_origin", scene.origin());
+  file.set_attribute("/", "dt_s", plan.dt);
+  file.set_attribute("/", "balls", Z);
+  for (int race : {mechanics::outer_race, mechanics::inner_race}) {
+    const auto& p = bearing.ring_packing(race);
+    const std::string group =
+        race == mechanics::outer_race ? "/particles/outer_ring" : "/particles/inner_ring";
+    std::vector<double> xy(2 * p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      xy[2 * i] = p.x[i];
+      xy[2 * i + 1] = p.y[i];
+    }
+    file.write_dataset(group + "/position", xy, {p.size(), 2});
+    file.write_dataset(group + "/radius", p.radius, {p.size()});
+    file.set_attribute(group, "frame",
+                       race == mechanics::outer_race
+                           ? "world (fixed)"
+                           : "shaft: world = shaft position + R(shaft angle)·local");
+  }
+  const output::SeriesOptions series_options{std::size_t(plan.output.flush_frames), 0};
+  auto series = [&](const std::string& group, const output::Shape& shape) {
+    return file.create_time_series(group, shape, output::DType::float64, series_options);
+  };
+  const std::size_t z = std::size_t(Z);
+  output::TimeSeries ball_position = series("/particles/balls/position", {z, 2});
+  output::TimeSeries ball_angle = series("/particles/balls/angle", {z});
+  output::TimeSeries ball_spin = series("/particles/balls/spin", {z});
+  output::TimeSeries cage_angle = series("/particles/cage/angle", {z});
+  output::TimeSeries cage_speed = series("/observables/cage_speed", {});
+  output::TimeSeries ball_psi = series("/observables/ball_psi", {z});
+  output::TimeSeries ball_load = series("/observables/ball_load", {z});
+  output::TimeSeries ball_load_inner = series("/observables/ball_load_inner", {z});
+  output::TimeSeries shaft_state = series("/observables/shaft", {6});
+  output::TimeSeries energy_series = series("/observables/energy", {2});
+  file.set_attribute("/observables/shaft", "columns",
+                     "x [m], y [m], angle [rad], speed [rad/s], friction torque [N m], "
+                     "deflection along the load [m]");
+  file.set_attribute("/observables/energy", "columns", "kinetic [J], elastic [J]");
+  file.set_attribute("/observables/ball_load", "meaning",
+                     "radial load Q of each ball from the outer race [N]");
+  std::optional<output::TimeSeries> resistance_series, ball_resistance_series, conducting_series;
+  if (circuit) {
+    const output::SeriesOptions sample_options{std::size_t(std::max(64, plan.output.flush_frames)),
+                                               0};
+    resistance_series = file.create_time_series("/observables/resistance", {},
+                                                output::DType::float64, sample_options);
+    ball_resistance_series = file.create_time_series("/observables/ball_resistance", {z},
+                                                     output::DType::float64, sample_options);
+    conducting_series = file.create_time_series("/observables/conducting_balls", {},
+                                                output::DType::float64, sample_options);
+    file.set_attribute("/observables/resistance", "meaning",
+                       "resistance between the inner and the outer ring [ohm]; inf = open");
+    file.set_attribute("/observables/resistance", "sample_rate_hz", plan.electrical.sample_rate);
+    file.set_attribute("/observables/resistance", "model", plan.electrical.model);
+    file.set_attribute("/observables/resistance", "backend", plan.electrical.backend);
+  }
+  if (options.netlists_dir) std::filesystem::create_directories(*options.netlists_dir);
+  std::optional<output::FrameTable> contacts_table;
+  if (plan.bearing.effects.record_micro_contacts) {
+    contacts_table = file.create_frame_table("/observables/micro_contacts",
+                                             {{"ball", output::DType::int64},
+                                              {"race", output::DType::int64},
+                                              {"particle", output::DType::int64},
+                                              {"normal_force", output::DType::float64},
+                                              {"x", output::DType::float64},
+                                              {"y", output::DType::float64}});
+    file.set_attribute("/observables/micro_contacts", "race", "0 = outer, 1 = inner");
+  }
+
+  // --- the loop ------------------------------------------------------------------------
+  const long long total_steps = std::max(1LL, (long long)std::llround(plan.duration / plan.dt));
+  const long long output_every =
+      std::max(1LL, (long long)std::llround(plan.output.interval / plan.dt));
+  std::vector<long long> snapshot_steps;
+  for (double t : plan.output.snapshots)
+    snapshot_steps.push_back(std::clamp((long long)std::llround(t / plan.dt), 0LL, total_steps));
+  std::sort(snapshot_steps.begin(), snapshot_steps.end());
+  auto is_sample_step = [&](long long s) { return clock && clock->is_sample_step(s); };
+  auto is_output_step = [&](long long s) {
+    return s % output_every == 0 || s == total_steps ||
+           std::binary_search(snapshot_steps.begin(), snapshot_steps.end(), s);
+  };
+
+  RunOutcome outcome;
+  json snapshots = json::array();
+  std::vector<double> cage_times, cage_speeds;
+  const double Fr = std::hypot(plan.bearing.drive.load_x, plan.bearing.drive.load_y);
+  const double element_count = double(2 * Z + 1) + double(outer_n + inner_n);
+  std::vector<double> frame(2 * z);
+  auto write_frame = [&](long long step) {
+    const double t = bearing.time();
+    for (int b = 0; b < Z; ++b) {
+      frame[2 * b] = bearing.ball_x()[b];
+      frame[2 * b + 1] = bearing.ball_y()[b];
+    }
+    ball_position.append(step, t, frame.data());
+    ball_angle.append(step, t, bearing.ball_angle().data());
+    ball_spin.append(step, t, bearing.ball_spin().data());
+    cage_angle.append(step, t, bearing.cage_angle().data());
+    const double w = bearing.mean_cage_speed();
+    cage_speed.append(step, t, &w);
+    cage_times.push_back(t);
+    cage_speeds.push_back(w);
+    const auto& loads = bearing.ball_loads();
+    ball_psi.append(step, t, loads.psi.data());
+    ball_load.append(step, t, loads.outer_Q.data());
+    ball_load_inner.append(step, t, loads.inner_Q.data());
+    const double shaft[6] = {bearing.shaft_x(),
+                             bearing.shaft_y(),
+                             bearing.shaft_angle(),
+                             bearing.shaft_speed(),
+                             bearing.shaft_friction_torque(),
+                             bearing.shaft_deflection()};
+    shaft_state.append(step, t, shaft);
+    const auto e = bearing.energy();
+    const double energies[2] = {e.kinetic, e.potential};
+    energy_series.append(step, t, energies);
+    if (contacts_table) {
+      for (const auto& c : bearing.micro_contacts()) {
+        contacts_table->column(0).append(std::int64_t(c.ball));
+        contacts_table->column(1).append(std::int64_t(c.race));
+        contacts_table->column(2).append(std::int64_t(c.particle));
+        contacts_table->column(3).append(c.normal_force);
+        contacts_table->column(4).append(c.x);
+        contacts_table->column(5).append(c.y);
+      }
+      contacts_table->end_frame(step, t);
+    }
+    if (std::binary_search(snapshot_steps.begin(), snapshot_steps.end(), step))
+      snapshots.push_back(load_distribution_json(bearing, t, Fr));
+  };
+
+  std::vector<double> sample_times, sample_resistance, sample_conducting;
+  long long sample_index = 0;
+  auto take_sample = [&](long long step) {
+    const double t = bearing.time();
+    const coupling::ElectricalSample s = circuit->sample(bearing.micro_contacts(), step, t);
+    resistance_series->append(step, t, &s.resistance);
+    ball_resistance_series->append(step, t, s.ball_resistance.data());
+    const double conducting = s.conducting_balls;
+    conducting_series->append(step, t, &conducting);
+    sample_times.push_back(t);
+    sample_resistance.push_back(s.resistance);
+    sample_conducting.push_back(conducting);
+    if (options.netlists_dir && t >= plan.electrical.netlists_from - 0.5 * plan.dt &&
+        t <= plan.electrical.netlists_to + 0.5 * plan.dt) {
+      std::ostringstream name, title;
+      name << "sample_" << std::setw(6) << std::setfill('0') << sample_index << ".cir";
+      title << "bearingsim: " << plan.name << ", sample " << sample_index << " at t = " << t
+            << " s (step " << step << "), model " << plan.electrical.model;
+      std::ofstream(*options.netlists_dir / name.str()) << circuit->netlist(title.str());
+    }
+    ++sample_index;
+  };
+
+  SignalGuard signals;
+  Progress progress(options.quiet, plan.output.progress_interval);
+  bearing.request_recording();
+  integrator->init(bearing, plan.dt);
+  write_frame(0);
+  const auto loop_start = std::chrono::steady_clock::now();
+  bool settled = false;
+  bool backend_failed = false;
+  long long step = 0;
+  const long long check_every = 1000;
+  std::string status = "complete";
+  // An electrical backend that fails stops the run; what was written is kept.
+  auto sample_or_fail = [&](long long s) {
+    try {
+      take_sample(s);
+      return true;
+    } catch (const electrics::BackendError& e) {
+      outcome.error = "electrical backend '" + e.backend() +
+                      "' failed at t = " + std::to_string(bearing.time()) + " s: " + e.what();
+      status = "failed";
+      backend_failed = true;
+      return false;
+    }
+  };
+  if (is_sample_step(0)) sample_or_fail(0);
+  while (step < total_steps && !backend_failed) {
+    if (is_output_step(step + 1) || is_sample_step(step + 1)) bearing.request_recording();
+    integrator->step(bearing);
+    ++step;
+    if (is_output_step(step)) write_frame(step);
+    if (is_sample_step(step) && !sample_or_fail(step)) break;
+    if (step % check_every == 0 || step == total_steps) {
+      if (std::string problem = bearing.check_state(); !problem.empty()) {
+        std::ostringstream os;
+        os << problem << " at step " << step << ", t = " << bearing.time() << " s";
+        outcome.error = os.str();
+        status = "failed";
+        break;
+      }
+      if (g_signal.load() != 0) {
+        status = "interrupted";
+        break;
+      }
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+      progress.update(double(step) / double(total_steps),
+                      rate_text(elapsed > 0 ? element_count * double(step) / elapsed : 0.0));
+      if (plan.stop_when_settled && bearing.time() > plan.bearing.drive.load_ramp) {
+        const auto e = bearing.energy();
+        const double residual = std::hypot(bearing.shaft_force_x(), bearing.shaft_force_y());
+        if (residual < plan.settle_tolerance * std::max(1.0, Fr) &&
+            e.kinetic < plan.settle_tolerance * std::max(1e-30, e.potential)) {
+          settled = true;
+          if (!is_output_step(step)) {
+            // Record the settled state as the final frame.
+            bearing.request_recording();
+            bearing.compute_forces();
+            write_frame(step);
+          }
+          break;
+        }
+      }
+    }
+  }
+  progress.finish();
+  const double loop_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+  if (step == 0 || !is_output_step(step)) {
+    bearing.request_recording();
+    bearing.compute_forces();
+    write_frame(step);
+  }
+
+  // --- summary -------------------------------------------------------------------------
+  json summary;
+  summary["status"] = status;
+  if (!outcome.error.empty()) summary["error"] = outcome.error;
+  summary["scene"] = {{"name", plan.name},
+                      {"origin", scene.origin()},
+                      {"overrides", scene.overrides()},
+                      {"bearing", plan.bearing_name},
+                      {"rings", "rigid"}};
+  summary["effects"] = plan.effects_on;
+  summary["elements"] = {{"balls", Z},
+                         {"cage", Z},
+                         {"shaft", 1},
+                         {"ring_particles", outer_n + inner_n},
+                         {"outer_ring_particles", outer_n},
+                         {"inner_ring_particles", inner_n},
+                         {"total", std::size_t(2 * Z + 1) + outer_n + inner_n}};
+  summary["time"] = {{"dt_s", plan.dt},
+                     {"dt_critical_s", dt_critical},
+                     {"steps", step},
+                     {"simulated_s", bearing.time()},
+                     {"requested_s", plan.duration},
+                     {"settled", settled},
+                     {"integrator", integrator->name()}};
+  summary["load_distribution"] = load_distribution_json(bearing, bearing.time(), Fr);
+  summary["load_distribution_snapshots"] = snapshots;
+  summary["theory"] = theory_json(bearing, plan);
+  if (plan.output.effective_law) {
+    // The ball law these races give (measured apart from this run), and the rigid-ring
+    // theory for it: what the DEM's distribution should follow if only the law differs.
+    const double Fr_abs = std::max(1.0, Fr);
+    const std::vector<double> loads = {0.05 * Fr_abs, 0.15 * Fr_abs, 0.5 * Fr_abs};
+    const auto law = mechanics::measure_ball_race_law(plan.bearing, bearing.ring_packing(0),
+                                                      bearing.ring_packing(1), loads, 8);
+    const auto& ball_loads = bearing.ball_loads();
+    const auto t =
+        mechanics::rigid_ring_theory(ball_loads.psi, Fr, law.exponent,
+                                     plan.bearing.geometry.clearance, bearing.shaft_deflection());
+    std::vector<int> order(ball_loads.psi.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return ball_loads.psi[a] < ball_loads.psi[b]; });
+    json Q = json::array();
+    for (int b : order) Q.push_back(t.Q[b]);
+    summary["theory_effective_law"] = {{"N", law.exponent},
+                                       {"K", law.stiffness},
+                                       {"fit_rms_log", law.fit_rms},
+                                       {"points", law.load.size()},
+                                       {"Qmax_N", t.Qmax},
+                                       {"epsilon", t.epsilon},
+                                       {"Q_N", Q}};
+  }
+  const auto kin = mechanics::kinematic_frequencies(plan.bearing.drive.speed, Z,
+                                                    plan.bearing.geometry.ball_radius,
+                                                    plan.bearing.geometry.pitch_radius());
+  // The cage speed once the start-up has passed: the mean over the last half of the time
+  // after the speed ramp ends.
+  const double ramp_end = plan.bearing.drive.speed_start + plan.bearing.drive.speed_ramp;
+  const double steady_from = ramp_end + 0.5 * std::max(0.0, bearing.time() - ramp_end);
+  double cage_sum = 0.0;
+  int cage_n = 0;
+  for (std::size_t i = 0; i < cage_times.size(); ++i)
+    if (cage_times[i] >= steady_from) {
+      cage_sum += cage_speeds[i];
+      ++cage_n;
+    }
+  summary["kinematics"] = {{"cage_rad_s", cage_n ? json(cage_sum / cage_n) : json(nullptr)},
+                           {"cage_averaged_from_s", steady_from},
+                           {"cage_theory_rad_s", kin.cage_rad_s},
+                           {"shaft_hz", kin.shaft_hz},
+                           {"ftf_hz", kin.ftf_hz},
+                           {"bpfo_hz", kin.bpfo_hz},
+                           {"bpfi_hz", kin.bpfi_hz},
+                           {"bsf_hz", kin.bsf_hz}};
+  if (circuit) {
+    const auto& el = plan.electrical;
+    std::vector<double> window;  // finite and open samples of the statistics window
+    double sum = 0.0, sum2 = 0.0, rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
+    double conducting_sum = 0.0;
+    int finite = 0, open_samples = 0, in_window = 0;
+    for (std::size_t i = 0; i < sample_times.size(); ++i) {
+      if (sample_times[i] < el.statistics_from - 0.5 * plan.dt) continue;
+      ++in_window;
+      conducting_sum += sample_conducting[i];
+      window.push_back(sample_resistance[i]);
+      if (!std::isfinite(sample_resistance[i])) {
+        ++open_samples;
+        continue;
+      }
+      ++finite;
+      sum += sample_resistance[i];
+      sum2 += sample_resistance[i] * sample_resistance[i];
+      rmin = std::min(rmin, sample_resistance[i]);
+      rmax = std::max(rmax, sample_resistance[i]);
+    }
+    auto number_or_null = [](bool ok, double v) { return ok ? json(v) : json(nullptr); };
+    const double mean = finite ? sum / finite : 0.0;
+    json e = {{"backend", el.backend},
+              {"model", el.model},
+              {"sample_rate_hz", el.sample_rate},
+              {"samples", sample_times.size()},
+              {"statistics_from_s", el.statistics_from},
+              {"samples_in_window", in_window},
+              {"R_mean_ohm", number_or_null(finite > 0, mean)},
+              {"R_rms_ohm", number_or_null(finite > 0, std::sqrt(finite ? sum2 / finite : 0.0))},
+              {"R_std_ohm",
+               number_or_null(finite > 1,
+                              std::sqrt(std::max(0.0, sum2 / std::max(1, finite) - mean * mean)))},
+              {"R_min_ohm", number_or_null(finite > 0, rmin)},
+              {"R_max_ohm", number_or_null(finite > 0, rmax)},
+              {"conducting_balls_mean",
+               number_or_null(in_window > 0, conducting_sum / std::max(1, in_window))},
+              {"open_samples", open_samples},
+              {"open", finite == 0}};
+    // The spectrum of R(t) over the window; with open samples, that of the conductance
+    // 1/R (0 when open), which stays finite.
+    if (window.size() >= 8) {
+      const bool any_open = open_samples > 0;
+      std::vector<double> signal(window.size());
+      for (std::size_t i = 0; i < window.size(); ++i)
+        signal[i] = any_open ? (std::isfinite(window[i]) ? 1.0 / window[i] : 0.0) : window[i];
+      const auto spectrum = coupling::amplitude_spectrum(signal, el.sample_rate);
+      file.write_dataset("/observables/resistance_spectrum/frequency", spectrum.frequency_hz,
+                         {spectrum.frequency_hz.size()});
+      file.write_dataset("/observables/resistance_spectrum/amplitude", spectrum.amplitude,
+                         {spectrum.amplitude.size()});
+      file.set_attribute("/observables/resistance_spectrum", "signal",
+                         any_open ? "conductance [S]" : "resistance [ohm]");
+      file.set_attribute("/observables/resistance_spectrum", "window",
+                         "Hann, mean removed, from statistics_from_s");
+      file.set_attribute("/observables/resistance_spectrum", "from_s", el.statistics_from);
+      e["spectrum_of"] = any_open ? "conductance" : "resistance";
+      e["spectrum_resolution_hz"] = el.sample_rate / double(window.size());
+      e["spectrum_peaks_hz"] = coupling::spectrum_peaks(spectrum, el.spectrum_peaks,
+                                                        el.sample_rate / double(window.size()));
+    } else {
+      e["spectrum_peaks_hz"] = json::array();
+    }
+    summary["electrical"] = e;
+    if (options.final_netlist && !sample_times.empty()) {
+      std::ostringstream title;
+      title << "bearingsim: " << plan.name << " at t = " << bearing.time() << " s, model "
+            << el.model;
+      std::ofstream out(*options.final_netlist);
+      out << circuit->netlist(title.str());
+      if (!out) throw std::runtime_error("cannot write " + options.final_netlist->string());
+    }
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  summary["timing"] = {
+      {"wall_s", wall_s},
+      {"loop_s", loop_s},
+      {"packing_s", packing_s},
+      {"steps_per_s", loop_s > 0 ? double(step) / loop_s : 0.0},
+      {"element_steps_per_s", loop_s > 0 ? element_count * double(step) / loop_s : 0.0}};
+  summary["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
+  summary["output"] = {{"results", "results.h5"},
+                       {"frames", ball_position.frames()},
+                       {"frame_interval_s", double(output_every) * plan.dt}};
+
+  file.set_attribute("/", "status", status);
+  file.close();
+  output::write_json_atomically(options.out_dir / "summary.json", summary);
+
+  outcome.status = status;
+  outcome.summary = std::move(summary);
+  outcome.exit_code = status == "complete"      ? exit_ok
+                      : status == "interrupted" ? exit_interrupted
+                      : backend_failed          ? exit_bad_input
+                                                : exit_run_failed;
+  return outcome;
+}
+
+}  // namespace bearingsim::app

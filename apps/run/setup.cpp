@@ -1,0 +1,284 @@
+#include "run/setup.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace bearingsim::app {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// A catalogue file: a flat TOML table whose keys must all be known.
+toml::table read_catalogue(const std::string& kind, const std::string& name, const std::string& key,
+                           const std::vector<std::string>& allowed) {
+  const auto path = data_directory() / kind / (name + ".toml");
+  if (!std::filesystem::exists(path))
+    throw SceneError(key + " = \"" + name + "\": no such file " + path.string());
+  toml::table table;
+  try {
+    table = toml::parse_file(path.string());
+  } catch (const toml::parse_error& e) {
+    throw SceneError(path.string() + ": malformed TOML: " + std::string(e.description()));
+  }
+  for (const auto& [k, v] : table) {
+    const std::string field(k.str());
+    if (std::find(allowed.begin(), allowed.end(), field) == allowed.end())
+      throw SceneError(path.string() + ": unknown key '" + field + "'");
+  }
+  return table;
+}
+
+double catalogue_number(const toml::table& t, const std::string& field, const std::string& file) {
+  if (auto v = t[field].value<double>()) return *v;
+  throw SceneError(file + ": missing number '" + field + "'");
+}
+
+mechanics::Material read_material(const Scene& scene, const std::string& key) {
+  const std::string name = scene.string(key);
+  const toml::table t =
+      read_catalogue("materials", name, key,
+                     {"description", "youngs_modulus", "poisson_ratio", "density", "conductivity"});
+  const std::string file = "data/materials/" + name + ".toml";
+  mechanics::Material m;
+  m.name = name;
+  m.youngs_modulus = catalogue_number(t, "youngs_modulus", file);
+  m.poisson_ratio = catalogue_number(t, "poisson_ratio", file);
+  m.density = catalogue_number(t, "density", file);
+  m.conductivity = catalogue_number(t, "conductivity", file);
+  if (!(m.youngs_modulus > 0)) throw SceneError(file + ": youngs_modulus must be positive");
+  if (!(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5))
+    throw SceneError(file + ": poisson_ratio must be in [0, 0.5)");
+  if (!(m.density > 0)) throw SceneError(file + ": density must be positive");
+  if (!(m.conductivity >= 0)) throw SceneError(file + ": conductivity must be >= 0");
+  return m;
+}
+
+void require(bool ok, const std::string& key, const std::string& problem, double value) {
+  if (!ok) throw SceneError(key + ": " + problem + " (got " + num(value) + ")");
+}
+
+}  // namespace
+
+RunPlan plan_run(const Scene& scene) {
+  RunPlan plan;
+  plan.name = scene.string("scene.name");
+  plan.description = scene.string("scene.description");
+
+  // --- bearing: catalogue values, overridden key by key ------------------------------
+  plan.bearing_name = scene.string("bearing.name");
+  const std::vector<std::string> geometry_fields = {"balls",
+                                                    "ball_radius",
+                                                    "cage_radius",
+                                                    "inner_race_radius",
+                                                    "outer_race_radius",
+                                                    "inner_ring_thickness",
+                                                    "outer_ring_thickness",
+                                                    "depth"};
+  std::vector<std::string> allowed = geometry_fields;
+  allowed.push_back("description");
+  const toml::table cat = read_catalogue("bearings", plan.bearing_name, "bearing.name", allowed);
+  const std::string cat_file = "data/bearings/" + plan.bearing_name + ".toml";
+  auto geometry_number = [&](const std::string& field) {
+    const std::string key = "bearing." + field;
+    return scene.is_set(key) ? scene.number(key) : catalogue_number(cat, field, cat_file);
+  };
+  mechanics::BearingGeometry& g = plan.bearing.geometry;
+  if (scene.is_set("bearing.balls")) {
+    g.balls = int(scene.integer("bearing.balls"));
+  } else if (auto z = cat["balls"].value<int64_t>()) {
+    g.balls = int(*z);
+  } else {
+    throw SceneError(cat_file + ": missing integer 'balls'");
+  }
+  require(g.balls >= 1, "bearing.balls", "must be at least 1", g.balls);
+  require(g.balls <= 200, "bearing.balls", "must be at most 200", g.balls);
+  g.ball_radius = geometry_number("ball_radius");
+  g.cage_radius = geometry_number("cage_radius");
+  g.inner_race_radius = geometry_number("inner_race_radius");
+  g.outer_race_radius = geometry_number("outer_race_radius");
+  g.inner_ring_thickness = geometry_number("inner_ring_thickness");
+  g.outer_ring_thickness = geometry_number("outer_ring_thickness");
+  g.depth = geometry_number("depth");
+  g.clearance = scene.number("bearing.clearance");
+  try {
+    g.validate();
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(std::string("bearing.") + e.what());
+  }
+  plan.bearing.ball_phase = scene.number("bearing.ball_phase") * pi / 180.0;
+
+  plan.bearing.ball_material = read_material(scene, "materials.ball");
+  plan.bearing.ring_material = read_material(scene, "materials.rings");
+  plan.bearing.cage_material = read_material(scene, "materials.cage");
+
+  // --- rings: two annuli filled by the packing generator ------------------------------
+  const long long particles = scene.integer("rings.particles");
+  const double p = scene.number("rings.polydispersity");
+  const double fraction = scene.number("rings.packing_fraction");
+  require(particles >= 200, "rings.particles", "must be at least 200", double(particles));
+  require(particles <= 2000000, "rings.particles", "must be at most 2,000,000", double(particles));
+  require(p >= 0.0 && p < 1.0, "rings.polydispersity", "must be in [0, 1)", p);
+  require(fraction > 0.5 && fraction < 0.91, "rings.packing_fraction", "must be in (0.5, 0.91)",
+          fraction);
+  const long long seed = scene.integer("rings.seed");
+  require(seed >= 0, "rings.seed", "must be >= 0", double(seed));
+  const double Ro = g.effective_outer_race_radius(), Ri = g.inner_race_radius;
+  const double outer_area =
+      pi * ((Ro + g.outer_ring_thickness) * (Ro + g.outer_ring_thickness) - Ro * Ro);
+  const double inner_area =
+      pi * (Ri * Ri - (Ri - g.inner_ring_thickness) * (Ri - g.inner_ring_thickness));
+  const int outer_count =
+      int(std::llround(double(particles) * outer_area / (outer_area + inner_area)));
+  for (auto* spec : {&plan.outer_packing, &plan.inner_packing}) {
+    spec->polydispersity = p;
+    spec->target_fraction = fraction;
+    spec->seed = std::uint64_t(seed);
+    spec->region.shape = mechanics::PackingRegion::Shape::annulus;
+  }
+  plan.outer_packing.region.inner_radius = Ro;
+  plan.outer_packing.region.outer_radius = Ro + g.outer_ring_thickness;
+  plan.outer_packing.particle_count = outer_count;
+  plan.inner_packing.region.inner_radius = Ri - g.inner_ring_thickness;
+  plan.inner_packing.region.outer_radius = Ri;
+  plan.inner_packing.particle_count = int(particles) - outer_count;
+  plan.inner_packing.seed = std::uint64_t(seed) + 1;  // the two rings differ
+  const std::string cache = scene.string("rings.cache_dir");
+  plan.packing_cache =
+      cache.empty() ? mechanics::default_packing_cache_dir() : std::filesystem::path(cache);
+  // Particles must stay small against the ball, or a race is no longer a surface.
+  const double mean_radius =
+      std::sqrt(fraction * (outer_area + inner_area) / (pi * double(particles) * (1 + p * p / 3)));
+  require(mean_radius < 0.25 * g.ball_radius, "rings.particles",
+          "too few: the mean ring particle radius " + num(mean_radius) +
+              " m must be below a quarter of the ball radius",
+          double(particles));
+  require(mean_radius < 0.2 * std::min(g.inner_ring_thickness, g.outer_ring_thickness),
+          "rings.particles", "too few: a ring must be at least five particles thick",
+          double(particles));
+
+  // --- contact law ---------------------------------------------------------------------
+  mechanics::ContactSettings& c = plan.bearing.contact;
+  c.law = scene.string("contact.law") == "power" ? mechanics::ContactLawKind::power
+                                                 : mechanics::ContactLawKind::linear;
+  c.exponent = scene.number("contact.exponent");
+  c.reference_overlap = scene.number("contact.reference_overlap");
+  c.friction = scene.number("contact.friction");
+  c.damping_ratio = scene.number("contact.damping_ratio");
+  require(c.exponent >= 1.0 && c.exponent <= 3.0, "contact.exponent", "must be in [1, 3]",
+          c.exponent);
+  require(c.reference_overlap > 0.0, "contact.reference_overlap", "must be positive",
+          c.reference_overlap);
+  require(c.friction >= 0.0, "contact.friction", "must be >= 0", c.friction);
+  require(c.damping_ratio >= 0.0, "contact.damping_ratio", "must be >= 0", c.damping_ratio);
+  plan.bearing.neighbour_skin = scene.number("contact.neighbour_skin");
+  require(plan.bearing.neighbour_skin >= 0.0, "contact.neighbour_skin", "must be >= 0",
+          plan.bearing.neighbour_skin);
+
+  // --- load and speed ------------------------------------------------------------------
+  mechanics::Drive& d = plan.bearing.drive;
+  d.load_y = scene.number("load.Fr");
+  d.load_x = scene.number("load.Fx");
+  d.load_ramp = scene.number("load.ramp");
+  d.speed = scene.number("shaft.speed");
+  d.speed_start = scene.number("shaft.ramp_start");
+  d.speed_ramp = scene.number("shaft.ramp");
+  plan.bearing.shaft_extra_mass = scene.number("shaft.extra_mass");
+  require(std::isfinite(d.load_y), "load.Fr", "must be finite", d.load_y);
+  require(std::isfinite(d.load_x), "load.Fx", "must be finite", d.load_x);
+  require(d.load_ramp >= 0.0, "load.ramp", "must be >= 0", d.load_ramp);
+  require(std::isfinite(d.speed), "shaft.speed", "must be finite", d.speed);
+  require(d.speed_start >= 0.0, "shaft.ramp_start", "must be >= 0", d.speed_start);
+  require(d.speed_ramp >= 0.0, "shaft.ramp", "must be >= 0", d.speed_ramp);
+  require(plan.bearing.shaft_extra_mass >= 0.0, "shaft.extra_mass", "must be >= 0",
+          plan.bearing.shaft_extra_mass);
+
+  // --- time ----------------------------------------------------------------------------
+  plan.dt = scene.number("time.dt");
+  plan.duration = scene.number("time.duration");
+  plan.integrator = scene.string("time.integrator");
+  plan.stop_when_settled = scene.boolean("time.stop_when_settled");
+  plan.settle_tolerance = scene.number("time.settle_tolerance");
+  require(plan.dt > 0.0, "time.dt", "must be positive", plan.dt);
+  require(plan.duration > 0.0, "time.duration", "must be positive", plan.duration);
+  require(plan.duration / plan.dt < 1e11, "time.duration", "is more than 1e11 steps",
+          plan.duration);
+  require(plan.settle_tolerance > 0.0, "time.settle_tolerance", "must be positive",
+          plan.settle_tolerance);
+
+  // --- effects -------------------------------------------------------------------------
+  mechanics::Effects& e = plan.bearing.effects;
+  e.friction = scene.boolean("effects.friction");
+  e.damping = scene.boolean("effects.damping");
+  e.gravity = scene.boolean("effects.gravity");
+  e.record_micro_contacts = scene.boolean("effects.micro_contacts");
+  d.gravity = scene.number("effects.gravity_acceleration");
+  plan.effects_on.push_back("contacts");
+  plan.effects_on.push_back("cage");
+  if (e.friction) plan.effects_on.push_back("friction");
+  if (e.damping) plan.effects_on.push_back("damping");
+  if (e.gravity) plan.effects_on.push_back("gravity");
+  if (e.record_micro_contacts) plan.effects_on.push_back("micro_contacts");
+
+  // --- electrical coupling -------------------------------------------------------------
+  ElectricalPlan& el = plan.electrical;
+  el.enabled = scene.boolean("effects.electrical");
+  el.model = scene.string("electrical.model");
+  el.backend = scene.string("electrical.backend");
+  el.sample_rate = scene.number("electrical.sample_rate");
+  el.conductivity = scene.number("electrical.conductivity");
+  if (el.conductivity == 0.0) el.conductivity = plan.bearing.ball_material.conductivity;
+  el.spot_angle = scene.number("electrical.spot_angle") * pi / 180.0;
+  el.spectrum_peaks = int(scene.integer("electrical.spectrum_peaks"));
+  el.statistics_from = scene.number("electrical.statistics_from");
+  if (el.statistics_from < 0.0)
+    el.statistics_from =
+        d.speed == 0.0 ? d.load_ramp : std::max(d.load_ramp, d.speed_start + d.speed_ramp);
+  el.netlists_from = scene.number("electrical.netlists_from");
+  el.netlists_to = scene.number("electrical.netlists_to");
+  require(el.sample_rate > 0.0, "electrical.sample_rate", "must be positive", el.sample_rate);
+  require(el.conductivity > 0.0, "electrical.conductivity",
+          "must be positive (the ball material does not conduct)", el.conductivity);
+  require(std::cos(el.spot_angle) < 1.0 - 1e-12, "electrical.spot_angle",
+          "must not be 0 (the spots would coincide)", scene.number("electrical.spot_angle"));
+  require(el.spectrum_peaks >= 0, "electrical.spectrum_peaks", "must be >= 0", el.spectrum_peaks);
+  if (el.enabled) {
+    plan.effects_on.push_back("electrical");
+    require(1.0 / el.sample_rate >= plan.dt, "electrical.sample_rate",
+            "is faster than the mechanical step 1/time.dt", el.sample_rate);
+  }
+
+  // --- output --------------------------------------------------------------------------
+  plan.output.interval = scene.number("output.interval");
+  plan.output.snapshots = scene.number_list("output.snapshots");
+  plan.output.flush_frames = int(scene.integer("output.flush_frames"));
+  plan.output.effective_law = scene.boolean("output.effective_law");
+  plan.output.progress_interval = scene.number("output.progress_interval");
+  require(plan.output.interval > 0.0, "output.interval", "must be positive", plan.output.interval);
+  require(plan.output.flush_frames >= 1, "output.flush_frames", "must be at least 1",
+          plan.output.flush_frames);
+  for (double t : plan.output.snapshots)
+    require(t >= 0.0 && t <= plan.duration, "output.snapshots",
+            "each time must lie within [0, time.duration]", t);
+  require(plan.output.progress_interval > 0.0, "output.progress_interval", "must be positive",
+          plan.output.progress_interval);
+  return plan;
+}
+
+RingPackings make_ring_packings(const RunPlan& plan) {
+  RingPackings rings;
+  rings.outer = mechanics::load_or_generate_packing(plan.outer_packing, plan.packing_cache);
+  rings.inner = mechanics::load_or_generate_packing(plan.inner_packing, plan.packing_cache);
+  return rings;
+}
+
+}  // namespace bearingsim::app

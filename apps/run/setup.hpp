@@ -1,0 +1,58 @@
+// From a scene to what the mechanics needs: every value checked once here, with errors
+// that name the scene key.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mechanics/packing.hpp"
+#include "mechanics/rigid_bearing.hpp"
+#include "scene/scene.hpp"
+
+namespace bearingsim::app {
+
+struct OutputPlan {
+  double interval = 1e-4;         // [s]
+  std::vector<double> snapshots;  // [s]
+  int flush_frames = 32;
+  bool effective_law = false;
+  double progress_interval = 2.0;  // [s] of wall time
+};
+
+struct ElectricalPlan {
+  bool enabled = true;
+  std::string model = "paper", backend = "native";
+  double sample_rate = 50e3;              // [Hz]
+  double conductivity = 5.8e7;            // [S/m]
+  double spot_angle = 3.141592653589793;  // [rad]
+  int spectrum_peaks = 5;
+  double statistics_from = 0.0;                    // [s], resolved (never negative)
+  double netlists_from = 0.0, netlists_to = 1e30;  // [s]
+};
+
+struct RunPlan {
+  std::string name, description;
+  std::string bearing_name;
+  mechanics::RigidBearingConfig bearing;
+  mechanics::PackingSpec outer_packing, inner_packing;
+  std::filesystem::path packing_cache;
+  double dt = 1e-8, duration = 0.012;
+  std::string integrator = "verlet";
+  bool stop_when_settled = false;
+  double settle_tolerance = 1e-6;
+  OutputPlan output;
+  ElectricalPlan electrical;
+  std::vector<std::string> effects_on;  // what runs, for the summary
+};
+
+// Reads catalogue files (bearings, materials) from data_directory(); throws SceneError.
+RunPlan plan_run(const Scene& scene);
+
+// The packings of a plan, from the cache or generated (then cached).
+struct RingPackings {
+  mechanics::Packing outer, inner;
+};
+RingPackings make_ring_packings(const RunPlan& plan);
+
+}  // namespace bearingsim::app

@@ -1,0 +1,411 @@
+#include "scene/scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "bearingsim/embedded_scene.hpp"
+
+namespace bearingsim::app {
+namespace {
+
+using K = KeyType;
+
+std::vector<KeySpec> make_keys() {
+  return {
+      {"scene.name", K::string, "\"\"", "-", "Free-text name of the scene, copied to the summary."},
+      {"scene.description", K::string, "\"\"", "-", "Free-text description."},
+
+      {"bearing.name", K::string, "\"6208\"", "-",
+       "Catalogue bearing from data/bearings/NAME.toml; the bearing.* keys below override its "
+       "values."},
+      {"bearing.balls", K::integer, "catalogue", "-", "Number of balls Z (≥ 1)."},
+      {"bearing.ball_radius", K::number, "catalogue", "m", "Ball radius r_b."},
+      {"bearing.cage_radius", K::number, "catalogue", "m", "Cage element radius r_c."},
+      {"bearing.inner_race_radius", K::number, "catalogue", "m", "Inner race radius R_i."},
+      {"bearing.outer_race_radius", K::number, "catalogue", "m", "Outer race radius R_o."},
+      {"bearing.inner_ring_thickness", K::number, "catalogue", "m", "Inner ring thickness t_i."},
+      {"bearing.outer_ring_thickness", K::number, "catalogue", "m", "Outer ring thickness t_o."},
+      {"bearing.depth", K::number, "catalogue", "m", "Depth l of the 2D slice."},
+      {"bearing.clearance", K::number, "0.0", "m",
+       "Diametral clearance Pd (Harris): the outer race grows by Pd/2."},
+      {"bearing.ball_phase", K::number, "0.0", "deg",
+       "Angular position ψ of ball 0, measured from the load direction."},
+
+      {"materials.ball", K::string, "\"steel\"", "-", "Ball material, data/materials/NAME.toml."},
+      {"materials.rings", K::string, "\"steel\"", "-", "Ring (and housing) material."},
+      {"materials.cage", K::string, "\"polyamide\"", "-", "Cage material (insulating)."},
+
+      {"rings.mode",
+       K::string,
+       "\"rigid\"",
+       "-",
+       "rigid: the rings' particles move as two rigid bodies (outer fixed, inner with the "
+       "shaft).",
+       {"rigid"}},
+      {"rings.particles", K::integer, "26100", "-",
+       "Ring particles in both rings together, split between them by area (the paper: "
+       "26,100)."},
+      {"rings.polydispersity", K::number, "0.3", "-",
+       "Relative radius spread p: radii uniform in [1−p, 1+p] × mean."},
+      {"rings.packing_fraction", K::number, "0.865", "-",
+       "Target area fraction of the Lubachevsky–Stillinger packing."},
+      {"rings.seed", K::integer, "1", "-", "Seed of the packing generator."},
+      {"rings.cache_dir", K::string, "\"\"", "-",
+       "Where packings are cached; empty: $BEARINGSIM_CACHE, else ~/.cache/bearingsim/packings."},
+
+      {"contact.law",
+       K::string,
+       "\"linear\"",
+       "-",
+       "linear: Fn = Kn·δ (the paper); power: Fn = K·δ^N with K matching the linear law at "
+       "contact.reference_overlap.",
+       {"linear", "power"}},
+      {"contact.exponent", K::number, "1.5", "-", "N of the power law (3/2 Hertz point contact)."},
+      {"contact.reference_overlap", K::number, "1e-5", "m",
+       "Overlap at which the power law's force equals the linear law's."},
+      {"contact.friction", K::number, "0.1", "-", "Coulomb friction coefficient µ."},
+      {"contact.damping_ratio", K::number, "1.0", "-", "Damping ratio ζ (1 = critical)."},
+      {"contact.neighbour_skin", K::number, "0.0", "m",
+       "Skin of the neighbour lists; 0: the ring particles' mean radius."},
+
+      {"load.Fr", K::number, "-6000.0", "N", "Radial load on the shaft along y (negative: down)."},
+      {"load.Fx", K::number, "0.0", "N", "Load component along x."},
+      {"load.ramp", K::number, "0.0002", "s", "The load rises linearly from 0 over this time."},
+
+      {"shaft.speed", K::number, "500.0", "rad/s", "Shaft speed ω (counter-clockwise > 0)."},
+      {"shaft.ramp_start", K::number, "0.0005", "s", "Time at which the speed ramp starts."},
+      {"shaft.ramp", K::number, "0.001", "s", "Duration of the linear speed ramp."},
+      {"shaft.extra_mass", K::number, "0.0", "kg", "Mass added to the inner ring's own mass."},
+
+      {"time.dt", K::number, "1e-8", "s", "Time step; refused above the computed stable limit."},
+      {"time.duration", K::number, "0.012", "s", "Simulated time."},
+      {"time.integrator", K::string, "\"verlet\"", "-", "Time integrator.", {"verlet"}},
+      {"time.stop_when_settled", K::boolean, "false", "-",
+       "Stop early once the bearing is at rest under its load (static scenes)."},
+      {"time.settle_tolerance", K::number, "1e-6", "-",
+       "Settled when the net force on the shaft is below this fraction of the load and the "
+       "kinetic energy below this fraction of the contacts' elastic energy."},
+
+      {"effects.friction", K::boolean, "true", "-", "Tangential contact forces (Coulomb)."},
+      {"effects.damping", K::boolean, "true", "-", "Viscous contact damping."},
+      {"effects.gravity", K::boolean, "false", "-", "Gravity along −y on balls, cage and shaft."},
+      {"effects.micro_contacts", K::boolean, "true", "-",
+       "Record the micro-contact list (ball, race, particle, normal load) at each output frame."},
+      {"effects.gravity_acceleration", K::number, "9.81", "m/s^2", "g, when gravity is on."},
+      {"effects.electrical", K::boolean, "true", "-",
+       "The electrical coupling: the bearing's resistance sampled at electrical.sample_rate."},
+
+      {"electrical.model",
+       K::string,
+       "\"paper\"",
+       "-",
+       "Conduction law: paper = MODEL eq. (9), one resistance per ball from its inner and "
+       "outer spot areas; holm = constriction 1/(2γa) per spot, spots in parallel, races in "
+       "series.",
+       {"paper", "holm"}},
+      {"electrical.backend",
+       K::string,
+       "\"native\"",
+       "-",
+       "Network solver: native (MNA on Eigen), ngspice (libngspice in-process), ngspice-batch "
+       "(the ngspice -b executable). The CLI's --electrical overrides it.",
+       {"native", "ngspice", "ngspice-batch"}},
+      {"electrical.sample_rate", K::number, "50000.0", "Hz",
+       "Sampling rate of the resistance (independent of the mechanical step)."},
+      {"electrical.conductivity", K::number, "0.0", "S/m",
+       "Conductivity γ of balls and rings; 0: the ball material's."},
+      {"electrical.spot_angle", K::number, "180.0", "deg",
+       "Angle θ between a ball's inner and outer spots in eq. (9) (180 for a radial bearing)."},
+      {"electrical.spectrum_peaks", K::integer, "5", "-",
+       "How many of the spectrum's strongest peaks go into the summary."},
+      {"electrical.statistics_from", K::number, "-1.0", "s",
+       "Start of the window over which R(t)'s statistics and spectrum are taken; negative: "
+       "once the load (and the speed, if any) has been ramped up."},
+      {"electrical.netlists_from", K::number, "0.0", "s",
+       "With run --netlists DIR: first sample time written as a netlist."},
+      {"electrical.netlists_to", K::number, "1e30", "s",
+       "With run --netlists DIR: last sample time written as a netlist."},
+
+      {"output.interval", K::number, "0.0001", "s",
+       "Interval of the HDF5 frames (positions, ball loads, cage, micro-contacts)."},
+      {"output.snapshots", K::number_list, "[]", "s",
+       "Times at which the load distribution Q(ψ) goes into the summary (besides the final "
+       "one)."},
+      {"output.effective_law", K::boolean, "false", "-",
+       "Also measure the ball-level law Q = K·δ^N of these races (one-ball compressions at 3 "
+       "loads × 8 places) and give the rigid-ring theory for that N (summary: "
+       "theory_effective_law)."},
+      {"output.flush_frames", K::integer, "32", "-",
+       "Frames buffered before each write to the HDF5 file."},
+      {"output.progress_interval", K::number, "2.0", "s",
+       "Seconds between progress lines when stderr is not a terminal."},
+  };
+}
+
+const std::map<std::string, std::size_t>& key_index() {
+  static const std::map<std::string, std::size_t> index = [] {
+    std::map<std::string, std::size_t> m;
+    const auto& keys = scene_keys();
+    for (std::size_t i = 0; i < keys.size(); ++i) m[keys[i].key] = i;
+    return m;
+  }();
+  return index;
+}
+
+const char* type_name(KeyType t) {
+  switch (t) {
+    case K::number:
+      return "a number";
+    case K::integer:
+      return "an integer";
+    case K::boolean:
+      return "true or false";
+    case K::string:
+      return "a string";
+    case K::number_list:
+      return "a list of numbers";
+  }
+  return "?";
+}
+
+std::string describe(const toml::node& node) {
+  if (node.is_string()) return "a string";
+  if (node.is_integer()) return "an integer";
+  if (node.is_floating_point()) return "a number";
+  if (node.is_boolean()) return "a boolean";
+  if (node.is_array()) return "a list";
+  if (node.is_table()) return "a table";
+  return "a value";
+}
+
+// Converts a TOML node to the key's type, or throws naming the key.
+SceneValue convert(const KeySpec& spec, const toml::node& node, const std::string& where) {
+  auto wrong = [&]() -> SceneError {
+    return SceneError(where + ": " + spec.key + " must be " + type_name(spec.type) + ", got " +
+                      describe(node));
+  };
+  switch (spec.type) {
+    case K::number:
+      if (auto v = node.value_exact<double>()) return *v;
+      if (auto v = node.value_exact<int64_t>()) return double(*v);
+      throw wrong();
+    case K::integer:
+      if (auto v = node.value_exact<int64_t>()) return (long long)*v;
+      throw wrong();
+    case K::boolean:
+      if (auto v = node.value_exact<bool>()) return *v;
+      throw wrong();
+    case K::string: {
+      auto v = node.value_exact<std::string>();
+      if (!v) throw wrong();
+      if (!spec.choices.empty() &&
+          std::find(spec.choices.begin(), spec.choices.end(), *v) == spec.choices.end()) {
+        std::string known;
+        for (const auto& c : spec.choices) known += (known.empty() ? "" : ", ") + c;
+        throw SceneError(where + ": " + spec.key + " = \"" + *v + "\" is not one of: " + known);
+      }
+      return *v;
+    }
+    case K::number_list: {
+      const toml::array* array = node.as_array();
+      if (!array) throw wrong();
+      std::vector<double> out;
+      for (const toml::node& item : *array) {
+        if (auto v = item.value_exact<double>())
+          out.push_back(*v);
+        else if (auto i = item.value_exact<int64_t>())
+          out.push_back(double(*i));
+        else
+          throw SceneError(where + ": " + spec.key + " must be a list of numbers");
+      }
+      return out;
+    }
+  }
+  throw wrong();
+}
+
+void collect(const toml::table& table, const std::string& prefix, const std::string& where,
+             std::map<std::string, SceneValue>& out) {
+  for (const auto& [name, node] : table) {
+    const std::string key =
+        prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
+    if (const toml::table* sub = node.as_table()) {
+      collect(*sub, key, where, out);
+      continue;
+    }
+    auto it = key_index().find(key);
+    if (it == key_index().end())
+      throw SceneError(where + ": unknown key '" + key +
+                       "' (every key is listed in data/scenes/README.md)");
+    out[key] = convert(scene_keys()[it->second], node, where);
+  }
+}
+
+std::string toml_literal(const SceneValue& v) {
+  std::ostringstream os;
+  os.precision(17);
+  std::visit(
+      [&](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+          os << toml::value<std::string>(x);
+        } else if constexpr (std::is_same_v<T, bool>) {
+          os << (x ? "true" : "false");
+        } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          os << "[";
+          for (std::size_t i = 0; i < x.size(); ++i) os << (i ? ", " : "") << x[i];
+          os << "]";
+        } else if constexpr (std::is_same_v<T, double>) {
+          os << x;
+          if (std::isfinite(x) && x == std::floor(x) && std::abs(x) < 1e15) os << ".0";
+        } else {
+          os << x;
+        }
+      },
+      v);
+  return os.str();
+}
+
+}  // namespace
+
+const std::vector<KeySpec>& scene_keys() {
+  static const std::vector<KeySpec> keys = make_keys();
+  return keys;
+}
+
+std::string scene_keys_markdown() {
+  std::ostringstream os;
+  os << "| key | type | default | unit | meaning |\n|---|---|---|---|---|\n";
+  for (const KeySpec& k : scene_keys()) {
+    std::string doc = k.doc;
+    if (!k.choices.empty()) {
+      doc += " One of:";
+      for (const auto& c : k.choices) doc += " `" + c + "`";
+      doc += ".";
+    }
+    std::string type = type_name(k.type);
+    os << "| `" << k.key << "` | " << type << " | `" << k.default_text << "` | " << k.unit << " | "
+       << doc << " |\n";
+  }
+  return os.str();
+}
+
+Scene Scene::from_text(const std::string& toml_text, const std::string& origin,
+                       const std::vector<std::string>& overrides) {
+  Scene scene;
+  scene.origin_ = origin;
+  scene.text_ = toml_text;
+  toml::table table;
+  try {
+    table = toml::parse(toml_text, origin);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << origin << ":" << e.source().begin.line << ": malformed TOML: " << e.description();
+    throw SceneError(os.str());
+  }
+  collect(table, "", origin, scene.values_);
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) throw SceneError("--set " + o + ": expected key=value");
+    const std::string key = o.substr(0, eq), text = o.substr(eq + 1);
+    auto it = key_index().find(key);
+    if (it == key_index().end())
+      throw SceneError("--set: unknown key '" + key +
+                       "' (every key is listed in data/scenes/README.md)");
+    const KeySpec& spec = scene_keys()[it->second];
+    // The value is read as TOML; a bare word for a string key is taken as that string.
+    toml::table parsed;
+    try {
+      parsed = toml::parse("v = " + text);
+    } catch (const toml::parse_error&) {
+      if (spec.type != K::string) throw SceneError("--set " + key + ": cannot read '" + text + "'");
+      parsed = toml::table{{"v", text}};
+    }
+    if (spec.type == K::string && !parsed["v"].is_string()) parsed = toml::table{{"v", text}};
+    scene.values_[key] = convert(spec, *parsed.get("v"), "--set");
+    scene.overrides_.push_back(o);
+  }
+  return scene;
+}
+
+Scene Scene::from_file(const std::filesystem::path& path,
+                       const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(path.string() + ": cannot open the scene file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return from_text(buffer.str(), path.string(), overrides);
+}
+
+Scene Scene::embedded_default(const std::vector<std::string>& overrides) {
+  return from_text(kEmbeddedDefaultScene, "<embedded default scene>", overrides);
+}
+
+const KeySpec& Scene::spec(const std::string& key) const {
+  auto it = key_index().find(key);
+  if (it == key_index().end()) throw std::logic_error("scene key not declared: " + key);
+  return scene_keys()[it->second];
+}
+
+SceneValue Scene::value_or_default(const std::string& key) const {
+  const KeySpec& s = spec(key);
+  auto it = values_.find(key);
+  if (it != values_.end()) return it->second;
+  if (s.default_text == "catalogue")
+    throw std::logic_error(key + " has no default of its own (it comes from the catalogue)");
+  toml::table parsed = toml::parse("v = " + s.default_text);
+  return convert(s, *parsed.get("v"), "default");
+}
+
+double Scene::number(const std::string& key) const {
+  return std::get<double>(value_or_default(key));
+}
+long long Scene::integer(const std::string& key) const {
+  return std::get<long long>(value_or_default(key));
+}
+bool Scene::boolean(const std::string& key) const {
+  return std::get<bool>(value_or_default(key));
+}
+std::string Scene::string(const std::string& key) const {
+  return std::get<std::string>(value_or_default(key));
+}
+std::vector<double> Scene::number_list(const std::string& key) const {
+  return std::get<std::vector<double>>(value_or_default(key));
+}
+
+void Scene::set(const std::string& key, SceneValue value) {
+  spec(key);
+  values_[key] = std::move(value);
+}
+
+std::string Scene::effective_toml() const {
+  // Grouped by table, in the declaration order of the keys.
+  std::ostringstream os;
+  std::string table;
+  for (const KeySpec& k : scene_keys()) {
+    auto it = values_.find(k.key);
+    if (it == values_.end() && k.default_text == "catalogue") continue;
+    const auto dot = k.key.find('.');
+    const std::string t = k.key.substr(0, dot);
+    if (t != table) {
+      os << (table.empty() ? "" : "\n") << "[" << t << "]\n";
+      table = t;
+    }
+    os << k.key.substr(dot + 1) << " = " << toml_literal(value_or_default(k.key)) << "\n";
+  }
+  return os.str();
+}
+
+std::filesystem::path data_directory() {
+  if (const char* env = std::getenv("BEARINGSIM_DATA"); env && *env) return env;
+  std::filesystem::path compiled = BEARINGSIM_DATA_DIR;
+  if (std::filesystem::exists(compiled / "bearings")) return compiled;
+  return compiled;  // the error about a missing catalogue file names this path
+}
+
+}  // namespace bearingsim::app

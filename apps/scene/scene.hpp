@@ -1,0 +1,74 @@
+// Scenes: TOML files that say what to simulate. Every key a scene may hold is declared
+// once, in scene_keys(), with its type, default, unit and meaning; the docs
+// (data/scenes/README.md) are generated from the same table, so they cannot drift.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace bearingsim::app {
+
+// A scene that cannot run: the message is one line naming the key and the problem.
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class KeyType { number, integer, boolean, string, number_list };
+
+struct KeySpec {
+  std::string key;  // dotted: "load.Fr"
+  KeyType type;
+  std::string default_text;  // TOML literal, or a phrase for derived defaults ("catalogue")
+  std::string unit;          // SI unit, "-" for none
+  std::string doc;
+  std::vector<std::string> choices = {};  // allowed strings, when it is an enumeration
+};
+
+const std::vector<KeySpec>& scene_keys();
+// The key table as Markdown (the body of data/scenes/README.md's key reference).
+std::string scene_keys_markdown();
+
+using SceneValue = std::variant<double, long long, bool, std::string, std::vector<double>>;
+
+class Scene {
+ public:
+  // The scene's text (a file, or the embedded default), then `key=value` overrides.
+  static Scene from_text(const std::string& toml_text, const std::string& origin,
+                         const std::vector<std::string>& overrides = {});
+  static Scene from_file(const std::filesystem::path& path,
+                         const std::vector<std::string>& overrides = {});
+  static Scene embedded_default(const std::vector<std::string>& overrides = {});
+
+  double number(const std::string& key) const;
+  long long integer(const std::string& key) const;
+  bool boolean(const std::string& key) const;
+  std::string string(const std::string& key) const;
+  std::vector<double> number_list(const std::string& key) const;
+  bool is_set(const std::string& key) const { return values_.count(key) > 0; }
+
+  const std::string& origin() const { return origin_; }
+  const std::string& text() const { return text_; }  // as read, before overrides
+  const std::vector<std::string>& overrides() const { return overrides_; }
+  // Every key with its effective value, as TOML (what ran, written beside the results).
+  std::string effective_toml() const;
+  void set(const std::string& key, SceneValue value);  // checked like an override
+
+ private:
+  const KeySpec& spec(const std::string& key) const;
+  SceneValue value_or_default(const std::string& key) const;
+  std::map<std::string, SceneValue> values_;
+  std::string origin_, text_;
+  std::vector<std::string> overrides_;
+};
+
+// The folder holding bearings/, materials/, scenes/: $BEARINGSIM_DATA, else the source
+// tree's data/ (compiled in), else ../share/bearingsim/data beside the executable.
+std::filesystem::path data_directory();
+
+}  // namespace bearingsim::app

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs what bearingsim needs to build, test and plot, from Debian 12's packages.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config clang-format
+  libeigen3-dev libsundials-dev libhdf5-dev libngspice0-dev ngspice
+  libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libgtest-dev
+  python3 python3-matplotlib python3-h5py python3-numpy
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update
+  $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+fi

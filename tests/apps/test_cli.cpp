@@ -1,0 +1,256 @@
+// The CLI end to end: exit codes, one-line errors, nothing half-written, the output layout,
+// and an interrupted run that keeps what it wrote.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "output/h5file.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string err;
+};
+
+// Runs the CLI with stderr captured; stdout discarded.
+Result cli(const std::string& args) {
+  const fs::path err_file =
+      fs::temp_directory_path() / ("bearingsim_cli_" + std::to_string(getpid()) + ".err");
+  const std::string cmd =
+      std::string(BEARINGSIM_CLI) + " " + args + " >/dev/null 2>" + err_file.string();
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  fs::remove(err_file);
+  return r;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("bearingsim_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// A small, quick version of the default scene (coarse rings, short).
+const std::string kSmall =
+    "--set rings.particles=3000 --set time.duration=0.0006 --set time.dt=2e-8 "
+    "--set shaft.ramp_start=0.0001 --set shaft.ramp=0.0002 --set output.snapshots=[0.0005] "
+    "--quiet";
+
+}  // namespace
+
+TEST(Cli, BadInputExitsWithTwoAndOneLine) {
+  const fs::path out = fresh_dir("bad");
+  for (const std::string args :
+       {"run --set load.Frr=1", "run --set bearing.ball_radius=-0.001", "run --set bearing.balls=0",
+        "run --set bearing.balls=40", "run /nonexistent/scene.toml", "run --set time.dt=1e-5",
+        "run --bogus-flag"}) {
+    SCOPED_TRACE(args);
+    const Result r = cli(args + " --out " + out.string() + " --set rings.particles=3000 --quiet");
+    EXPECT_EQ(r.code, 2) << r.err;
+    // One line, saying it is an error.
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out / "summary.json"));
+    EXPECT_FALSE(fs::exists(out / "results.h5"));
+  }
+  const Result dt = cli("run --set time.dt=1e-5 --set rings.particles=3000 --out " + out.string());
+  EXPECT_NE(dt.err.find("time.dt"), std::string::npos) << dt.err;
+  EXPECT_NE(dt.err.find("stable limit"), std::string::npos) << dt.err;
+}
+
+TEST(Cli, ShortRunWritesTheDocumentedLayout) {
+  const fs::path out = fresh_dir("run");
+  const Result r = cli("run " + kSmall + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(out / "summary.json");
+  const json s = json::parse(in);
+  EXPECT_EQ(s["status"], "complete");
+  for (const char* group :
+       {"elements", "time", "load_distribution", "theory", "kinematics", "timing"})
+    EXPECT_TRUE(s.contains(group)) << group;
+  for (const char* key : {"balls", "cage", "ring_particles", "total"})
+    EXPECT_TRUE(s["elements"].contains(key));
+  for (const char* key : {"dt_s", "dt_critical_s", "steps", "simulated_s"})
+    EXPECT_TRUE(s["time"].contains(key));
+  for (const char* key : {"t_s", "psi_deg", "Q_N", "Qmax_N", "loaded_balls"})
+    EXPECT_TRUE(s["load_distribution"].contains(key));
+  for (const char* key : {"Qmax_N", "epsilon", "N"}) EXPECT_TRUE(s["theory"].contains(key));
+  for (const char* key : {"cage_rad_s", "cage_theory_rad_s"})
+    EXPECT_TRUE(s["kinematics"].contains(key));
+  for (const char* key : {"wall_s", "element_steps_per_s"}) EXPECT_TRUE(s["timing"].contains(key));
+  EXPECT_EQ(s["elements"]["total"].get<int>(), s["elements"]["ring_particles"].get<int>() + 19);
+  EXPECT_EQ(s["time"]["steps"].get<long>(), 30000);
+  EXPECT_EQ(s["load_distribution_snapshots"].size(), 1u);
+  // Equilibrium of the shaft: the balls' loads carry Fr (the run is short and dynamic,
+  // so only roughly).
+  double vertical = 0.0;
+  for (std::size_t i = 0; i < s["load_distribution"]["Q_N"].size(); ++i)
+    vertical += s["load_distribution"]["Q_N"][i].get<double>() *
+                std::cos(s["load_distribution"]["psi_deg"][i].get<double>() * M_PI / 180.0);
+  EXPECT_NEAR(vertical, 6000.0, 600.0);
+
+  auto file = bearingsim::output::H5File::open_read_only(out / "results.h5");
+  EXPECT_EQ(file.string_attribute("/", "status"), "complete");
+  const auto load = file.read_double_series("/observables/ball_load");
+  EXPECT_EQ(load.value.shape, (bearingsim::output::Shape{load.frames(), 9}));
+  EXPECT_GE(load.frames(), 6u);  // every 0.1 ms over 0.6 ms, plus t = 0
+  const auto pos = file.read_double_series("/particles/balls/position");
+  EXPECT_EQ(pos.value.shape, (bearingsim::output::Shape{pos.frames(), 9, 2}));
+  EXPECT_TRUE(file.exists("/particles/outer_ring/position"));
+  EXPECT_TRUE(file.exists("/observables/micro_contacts/normal_force"));
+  EXPECT_TRUE(fs::exists(out / "scene.toml"));
+}
+
+TEST(Cli, InterruptedRunKeepsWhatItWrote) {
+  const fs::path out = fresh_dir("interrupt");
+  // Long enough to be interrupted; flushed every frame so that frames are on disk.
+  const std::string cmd =
+      std::string(BEARINGSIM_CLI) + " run --quiet --set rings.particles=3000 " +
+      "--set time.duration=1.0 --set time.dt=2e-8 --set output.flush_frames=1 " +
+      "--set output.interval=1e-5 --out " + out.string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + cmd + " 2>/dev/null").c_str(), nullptr);
+    _exit(127);
+  }
+  // Wait for frames to appear, then interrupt.
+  for (int i = 0; i < 600 && !fs::exists(out / "results.h5"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  std::ifstream in(out / "summary.json");
+  ASSERT_TRUE(in) << "an interrupted run still writes its summary";
+  const json s = json::parse(in);
+  EXPECT_EQ(s["status"], "interrupted");
+  EXPECT_LT(s["time"]["simulated_s"].get<double>(), 1.0);
+  auto file = bearingsim::output::H5File::open_read_only(out / "results.h5");
+  EXPECT_EQ(file.string_attribute("/", "status"), "interrupted");
+  EXPECT_GT(file.read_double_series("/observables/ball_load").frames(), 1u);
+}
+
+namespace {
+
+std::string run_capture(const std::string& cmd) {
+  std::string out;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return out;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), int(buffer.size()), pipe)) out += buffer.data();
+  pclose(pipe);
+  return out;
+}
+
+}  // namespace
+
+TEST(Cli, ExportedNetlistRunsInNgspiceAloneAndGivesTheNativeResistance) {
+  const fs::path out = fresh_dir("netlists");
+  const Result r = cli("run " + kSmall + " --out " + out.string() + " --netlists " +
+                       (out / "cir").string() + " --set electrical.netlists_from=0.0005");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto file = bearingsim::output::H5File::open_read_only(out / "results.h5");
+  const auto R = file.read_double_series("/observables/resistance");
+  ASSERT_GT(R.frames(), 20u);  // 0.6 ms at 50 kHz
+  // The netlists of the samples from 0.5 ms on: the last one is the last sample.
+  std::vector<fs::path> netlists;
+  for (const auto& e : fs::directory_iterator(out / "cir")) netlists.push_back(e.path());
+  std::sort(netlists.begin(), netlists.end());
+  ASSERT_GE(netlists.size(), 5u);
+  const double native = R.value.values.back();
+  ASSERT_TRUE(std::isfinite(native));
+  const std::string printed =
+      run_capture("ngspice -b " + netlists.back().string() + " 2>/dev/null");
+  const auto at = printed.find("resistance = ");
+  ASSERT_NE(at, std::string::npos) << printed;
+  const double spice = std::stod(printed.substr(at + 13));
+  EXPECT_NEAR(spice / native, 1.0, 1e-6) << printed;
+}
+
+TEST(Cli, NetlistCommandWritesTheNetworkAtAnInstant) {
+  const fs::path out = fresh_dir("netlist_cmd");
+  fs::create_directories(out);
+  const Result r = cli("netlist --at 0.0004 --out " + (out / "bearing.cir").string() +
+                       " --quiet --set rings.particles=3000 --set time.dt=2e-8");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(out / "bearing.cir");
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find(".control"), std::string::npos);
+  EXPECT_NE(text.find("ball 0"), std::string::npos);  // comments name each ball
+  EXPECT_NE(text.find(".end"), std::string::npos);
+}
+
+TEST(Cli, MissingBackendIsBadInputNamingIt) {
+  const fs::path out = fresh_dir("backend_missing");
+  // ngspice-batch with no ngspice on the PATH: refused before anything is written.
+  const std::string cmd = "PATH=/nonexistent " + std::string(BEARINGSIM_CLI) + " run " + kSmall +
+                          " --electrical ngspice-batch --out " + out.string() + " 2>&1";
+  const std::string err = run_capture(cmd + "; echo \"exit=$?\"");
+  EXPECT_NE(err.find("exit=2"), std::string::npos) << err;
+  EXPECT_NE(err.find("ngspice-batch"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+TEST(Cli, BackendFailingMidRunNamesItselfAndKeepsTheResults) {
+  const fs::path out = fresh_dir("backend_fail");
+  const fs::path bin = out.string() + "_bin";
+  fs::create_directories(bin);
+  // An ngspice that answers three times, then fails as a broken install would.
+  {
+    std::ofstream script(bin / "ngspice");
+    script << "#!/bin/sh\nn=$(cat " << (bin / "count").string() << " 2>/dev/null || echo 0)\n"
+           << "n=$((n+1)); echo $n > " << (bin / "count").string() << "\n"
+           << "if [ $n -gt 3 ]; then echo 'simulated failure' >&2; exit 1; fi\n"
+           << "exec /usr/bin/ngspice \"$@\"\n";
+  }
+  fs::permissions(bin / "ngspice", fs::perms::owner_all);
+  const std::string cmd = "PATH=" + bin.string() + ":/usr/bin:/bin " + std::string(BEARINGSIM_CLI) +
+                          " run " + kSmall + " --electrical ngspice-batch --out " + out.string() +
+                          " 2>&1";
+  const std::string err = run_capture(cmd + "; echo \"exit=$?\"");
+  EXPECT_NE(err.find("exit=2"), std::string::npos) << err;
+  EXPECT_NE(err.find("ngspice-batch"), std::string::npos) << err;
+  auto file = bearingsim::output::H5File::open_read_only(out / "results.h5");
+  EXPECT_EQ(file.string_attribute("/", "status"), "failed");
+  // The samples before the failure are kept: at least the three ngspice answered (samples
+  // with no conducting ball need no backend), and fewer than the run's 31.
+  const auto frames = file.read_double_series("/observables/resistance").frames();
+  EXPECT_GE(frames, 3u);
+  EXPECT_LT(frames, 31u);
+  std::ifstream in(out / "summary.json");
+  EXPECT_EQ(json::parse(in)["status"], "failed");
+  fs::remove_all(bin);
+}
+
+TEST(Cli, LoadSweepTabulatesResistanceFallingWithLoad) {
+  const fs::path out = fresh_dir("sweep");
+  const Result r = cli("sweep " + kSmall + " --vary load.Fr=-2000,-8000 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(out / "sweep.json");
+  const json table = json::parse(in);
+  ASSERT_EQ(table["runs"].size(), 2u);
+  EXPECT_TRUE(fs::exists(out / "sweep.csv"));
+  EXPECT_TRUE(fs::exists(out / table["runs"][0]["folder"].get<std::string>() / "summary.json"));
+  EXPECT_GT(table["runs"][0]["R_mean_ohm"].get<double>(),
+            table["runs"][1]["R_mean_ohm"].get<double>());
+}

@@ -1,0 +1,100 @@
+// Scenes: every key known, typed and documented; bad input named by its key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "run/setup.hpp"
+#include "scene/scene.hpp"
+
+using namespace bearingsim::app;
+
+namespace {
+
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    plan_run(Scene::from_text(text, "test.toml", overrides));
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Scene, EmbeddedDefaultIsValidAndShort) {
+  const Scene s = Scene::embedded_default();
+  const RunPlan plan = plan_run(s);
+  EXPECT_EQ(plan.bearing.geometry.balls, 9);  // the catalogue's 6208
+  EXPECT_DOUBLE_EQ(plan.bearing.geometry.ball_radius, 0.0063);
+  EXPECT_DOUBLE_EQ(plan.bearing.drive.load_y, -6000.0);
+  EXPECT_LE(plan.duration, 0.005);
+}
+
+TEST(Scene, ShippedScenesAreValid) {
+  for (const char* name : {"6208_rigid_static.toml", "6208_rigid_dynamic.toml", "default.toml"}) {
+    SCOPED_TRACE(name);
+    EXPECT_NO_THROW(
+        plan_run(Scene::from_file(std::string(BEARINGSIM_TEST_DATA_DIR) + "/scenes/" + name)));
+  }
+}
+
+TEST(Scene, OverridesReplaceValuesWithTheirType) {
+  const Scene s = Scene::embedded_default({"load.Fr=-4000", "bearing.name=6205", "time.dt=2e-8",
+                                           "effects.friction=false", "output.snapshots=[0.001]"});
+  const RunPlan plan = plan_run(s);
+  EXPECT_DOUBLE_EQ(plan.bearing.drive.load_y, -4000.0);
+  EXPECT_DOUBLE_EQ(plan.bearing.geometry.ball_radius, 0.003969);  // from data/bearings/6205
+  EXPECT_DOUBLE_EQ(plan.dt, 2e-8);
+  EXPECT_FALSE(plan.bearing.effects.friction);
+  ASSERT_EQ(plan.output.snapshots.size(), 1u);
+  // An explicit geometry key beats the catalogue.
+  EXPECT_DOUBLE_EQ(
+      plan_run(Scene::embedded_default({"bearing.ball_radius=0.006"})).bearing.geometry.ball_radius,
+      0.006);
+}
+
+TEST(Scene, BadInputNamesTheKey) {
+  EXPECT_NE(error_of("[load]\nFrr = 3\n").find("unknown key 'load.Frr'"), std::string::npos);
+  EXPECT_NE(error_of("[load]\nFr = \"heavy\"\n").find("load.Fr must be a number"),
+            std::string::npos);
+  EXPECT_NE(error_of("[bearing]\nball_radius = -0.001\n").find("bearing.ball_radius"),
+            std::string::npos);
+  EXPECT_NE(error_of("[bearing]\nballs = 0\n").find("bearing.balls"), std::string::npos);
+  EXPECT_NE(error_of("[bearing]\nballs = 30\n").find("overlap"), std::string::npos);
+  EXPECT_NE(error_of("[bearing]\nname = \"9999\"\n").find("bearing.name"), std::string::npos);
+  EXPECT_NE(error_of("[contact]\nlaw = \"cubic\"\n").find("contact.law"), std::string::npos);
+  EXPECT_NE(error_of("[time]\ndt = -1e-8\n").find("time.dt"), std::string::npos);
+  EXPECT_NE(error_of("[time]\ndt = 1e-8\nduration = 0.01\n[output]\nsnapshots = [0.5]\n")
+                .find("output.snapshots"),
+            std::string::npos);
+  EXPECT_NE(error_of("[load\nFr = 1\n").find("malformed TOML"), std::string::npos);
+  EXPECT_NE(error_of("", {"nosuch.key=1"}).find("unknown key 'nosuch.key'"), std::string::npos);
+  EXPECT_NE(error_of("", {"load.Fr"}).find("key=value"), std::string::npos);
+  EXPECT_NE(error_of("", {"rings.particles=-5"}).find("rings.particles"), std::string::npos);
+  EXPECT_THROW(Scene::from_file("/nonexistent/scene.toml"), SceneError);
+}
+
+TEST(Scene, ErrorsAreOneLine) {
+  const std::string e = error_of("[bearing]\nballs = 30\n");
+  ASSERT_FALSE(e.empty());
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+}
+
+TEST(Scene, EveryKeyIsDocumentedInTheScenesReadme) {
+  std::ifstream in(std::string(BEARINGSIM_TEST_DATA_DIR) + "/scenes/README.md");
+  ASSERT_TRUE(in) << "data/scenes/README.md is missing";
+  std::stringstream text;
+  text << in.rdbuf();
+  // The README carries the generated table verbatim: regenerate it with
+  // `bearingsim keys --markdown` when a key changes.
+  EXPECT_NE(text.str().find(scene_keys_markdown()), std::string::npos)
+      << "data/scenes/README.md is out of date with the key table";
+}
+
+TEST(Scene, EffectiveSceneRoundTrips) {
+  const Scene s = Scene::embedded_default({"load.Fr=-2500"});
+  const Scene again = Scene::from_text(s.effective_toml(), "effective");
+  EXPECT_DOUBLE_EQ(plan_run(again).bearing.drive.load_y, -2500.0);
+  EXPECT_EQ(s.effective_toml(), again.effective_toml());
+}
