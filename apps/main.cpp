@@ -118,7 +118,6 @@ int main(int argc, char** argv) {
     if (*netlist) {
       if (!(netlist_at >= 0.0)) return fail(app::exit_bad_input, "--at must be >= 0");
       overrides.push_back("time.duration=" + std::to_string(std::max(netlist_at, 1e-12)));
-      overrides.push_back("output.snapshots=[]");  // the scene's may lie beyond T
       const app::Scene scene = load(scene_path, overrides);
       // The run's own output is a by-product here: it goes to a scratch folder.
       const auto scratch = std::filesystem::temp_directory_path() /

@@ -142,6 +142,10 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
     }
   }();
 
+  if (!options.quiet)
+    for (double t : plan.output.skipped_snapshots)
+      std::fprintf(stderr, "bearingsim: output.snapshots: %g s lies past time.duration; skipped\n",
+                   t);
   // Making a packing takes seconds; reading one from the cache does not.
   const bool cached = std::filesystem::exists(
                           mechanics::packing_cache_file(plan.outer_packing, plan.packing_cache)) &&
@@ -296,7 +300,9 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   const double Fr = std::hypot(plan.bearing.drive.load_x, plan.bearing.drive.load_y);
   const double element_count = double(2 * Z + 1) + double(outer_n + inner_n);
   std::vector<double> frame(2 * z);
+  long long last_frame_step = -1;
   auto write_frame = [&](long long step) {
+    last_frame_step = step;
     const double t = bearing.time();
     for (int b = 0; b < Z; ++b) {
       frame[2 * b] = bearing.ball_x()[b];
@@ -415,12 +421,6 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
         if (residual < plan.settle_tolerance * std::max(1.0, Fr) &&
             e.kinetic < plan.settle_tolerance * std::max(1e-30, e.potential)) {
           settled = true;
-          if (!is_output_step(step)) {
-            // Record the settled state as the final frame.
-            bearing.request_recording();
-            bearing.compute_forces();
-            write_frame(step);
-          }
           break;
         }
       }
@@ -429,7 +429,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   progress.finish();
   const double loop_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
-  if (step == 0 || !is_output_step(step)) {
+  if (last_frame_step != step) {  // the final state is always a frame
     bearing.request_recording();
     bearing.compute_forces();
     write_frame(step);
@@ -461,6 +461,8 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
                      {"integrator", integrator->name()}};
   summary["load_distribution"] = load_distribution_json(bearing, bearing.time(), Fr);
   summary["load_distribution_snapshots"] = snapshots;
+  if (!plan.output.skipped_snapshots.empty())
+    summary["skipped_snapshots_s"] = plan.output.skipped_snapshots;
   summary["theory"] = theory_json(bearing, plan);
   if (plan.output.effective_law) {
     // The ball law these races give (measured apart from this run), and the rigid-ring

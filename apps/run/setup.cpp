@@ -128,7 +128,7 @@ RunPlan plan_run(const Scene& scene) {
   require(particles >= 200, "rings.particles", "must be at least 200", double(particles));
   require(particles <= 2000000, "rings.particles", "must be at most 2,000,000", double(particles));
   require(p >= 0.0 && p < 1.0, "rings.polydispersity", "must be in [0, 1)", p);
-  require(fraction > 0.5 && fraction < 0.91, "rings.packing_fraction", "must be in (0.5, 0.91)",
+  require(fraction > 0.5 && fraction < 0.9, "rings.packing_fraction", "must be in (0.5, 0.9)",
           fraction);
   const long long seed = scene.integer("rings.seed");
   require(seed >= 0, "rings.seed", "must be >= 0", double(seed));
@@ -266,9 +266,14 @@ RunPlan plan_run(const Scene& scene) {
   require(plan.output.interval > 0.0, "output.interval", "must be positive", plan.output.interval);
   require(plan.output.flush_frames >= 1, "output.flush_frames", "must be at least 1",
           plan.output.flush_frames);
-  for (double t : plan.output.snapshots)
-    require(t >= 0.0 && t <= plan.duration, "output.snapshots",
-            "each time must lie within [0, time.duration]", t);
+  // A snapshot past the end cannot be taken: it is dropped (and said so), so that a shorter
+  // --set time.duration does not need the list edited too.
+  std::vector<double> snapshots;
+  for (double t : plan.output.snapshots) {
+    require(t >= 0.0, "output.snapshots", "times must be >= 0", t);
+    (t <= plan.duration * (1.0 + 1e-12) ? snapshots : plan.output.skipped_snapshots).push_back(t);
+  }
+  plan.output.snapshots = snapshots;
   require(plan.output.progress_interval > 0.0, "output.progress_interval", "must be positive",
           plan.output.progress_interval);
   return plan;

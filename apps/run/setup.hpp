@@ -13,8 +13,9 @@
 namespace bearingsim::app {
 
 struct OutputPlan {
-  double interval = 1e-4;         // [s]
-  std::vector<double> snapshots;  // [s]
+  double interval = 1e-4;                 // [s]
+  std::vector<double> snapshots;          // [s]
+  std::vector<double> skipped_snapshots;  // [s] asked for, but past time.duration
   int flush_frames = 32;
   bool effective_law = false;
   double progress_interval = 2.0;  // [s] of wall time

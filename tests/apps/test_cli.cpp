@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <thread>
 
 #include "output/h5file.hpp"
@@ -253,4 +254,33 @@ TEST(Cli, LoadSweepTabulatesResistanceFallingWithLoad) {
   EXPECT_TRUE(fs::exists(out / table["runs"][0]["folder"].get<std::string>() / "summary.json"));
   EXPECT_GT(table["runs"][0]["R_mean_ohm"].get<double>(),
             table["runs"][1]["R_mean_ohm"].get<double>());
+}
+
+TEST(Cli, EveryBackendGivesTheSameResistanceOnEverySample) {
+  // The mechanics is deterministic, so the three runs see the same micro-contacts: their
+  // R(t) must agree sample by sample (1e-6, read at full precision).
+  std::map<std::string, std::vector<double>> series;
+  for (const char* backend : {"native", "ngspice", "ngspice-batch"}) {
+    const fs::path out = fresh_dir(std::string("agree_") + backend);
+    const Result r = cli("run " + kSmall + " --electrical " + backend + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << backend << ": " << r.err;
+    series[backend] = bearingsim::output::H5File::open_read_only(out / "results.h5")
+                          .read_double_series("/observables/resistance")
+                          .value.values;
+  }
+  const auto& native = series["native"];
+  ASSERT_EQ(native.size(), 31u);
+  int finite = 0;
+  for (const char* backend : {"ngspice", "ngspice-batch"}) {
+    ASSERT_EQ(series[backend].size(), native.size()) << backend;
+    for (std::size_t i = 0; i < native.size(); ++i) {
+      if (!std::isfinite(native[i])) {
+        EXPECT_FALSE(std::isfinite(series[backend][i])) << backend << " sample " << i;
+        continue;
+      }
+      ++finite;
+      EXPECT_NEAR(series[backend][i] / native[i], 1.0, 1e-6) << backend << " sample " << i;
+    }
+  }
+  EXPECT_GT(finite, 40);  // most samples of both comparisons conduct
 }

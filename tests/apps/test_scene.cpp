@@ -65,14 +65,19 @@ TEST(Scene, BadInputNamesTheKey) {
   EXPECT_NE(error_of("[bearing]\nname = \"9999\"\n").find("bearing.name"), std::string::npos);
   EXPECT_NE(error_of("[contact]\nlaw = \"cubic\"\n").find("contact.law"), std::string::npos);
   EXPECT_NE(error_of("[time]\ndt = -1e-8\n").find("time.dt"), std::string::npos);
-  EXPECT_NE(error_of("[time]\ndt = 1e-8\nduration = 0.01\n[output]\nsnapshots = [0.5]\n")
-                .find("output.snapshots"),
-            std::string::npos);
+  EXPECT_NE(error_of("[output]\nsnapshots = [-0.5]\n").find("output.snapshots"), std::string::npos);
   EXPECT_NE(error_of("[load\nFr = 1\n").find("malformed TOML"), std::string::npos);
   EXPECT_NE(error_of("", {"nosuch.key=1"}).find("unknown key 'nosuch.key'"), std::string::npos);
   EXPECT_NE(error_of("", {"load.Fr"}).find("key=value"), std::string::npos);
   EXPECT_NE(error_of("", {"rings.particles=-5"}).find("rings.particles"), std::string::npos);
   EXPECT_THROW(Scene::from_file("/nonexistent/scene.toml"), SceneError);
+}
+
+TEST(Scene, SnapshotsPastTheEndAreSkippedNotFatal) {
+  const RunPlan plan = plan_run(
+      Scene::embedded_default({"time.duration=0.0025", "output.snapshots=[0.002, 0.003]"}));
+  EXPECT_EQ(plan.output.snapshots, std::vector<double>{0.002});
+  EXPECT_EQ(plan.output.skipped_snapshots, std::vector<double>{0.003});
 }
 
 TEST(Scene, ErrorsAreOneLine) {
