@@ -29,6 +29,11 @@ BearingCircuit::BearingCircuit(int balls, std::unique_ptr<ConductionLaw> law,
       calculator_(std::move(spots)) {
   inner_ = network_.add_node("inner_ring");
   law_->build(network_, inner_, balls_);
+  // The probe is part of the network, built once: 1 A from the outer ring (ground) into
+  // the inner ring, so that V(inner) is the resistance. Per sample only values change,
+  // which is what lets the native backend keep its analysed pattern.
+  network_.add_current_source("probe", 0, inner_, 1.0, 0.0, 0.0,
+                              "1 A into the inner ring, out of the outer ring: V(inner_ring) = R");
 }
 
 ElectricalSample BearingCircuit::sample(std::span<const mechanics::MicroContact> contacts,
@@ -41,9 +46,8 @@ ElectricalSample BearingCircuit::sample(std::span<const mechanics::MicroContact>
   for (double r : s.ball_resistance)
     if (std::isfinite(r)) ++s.conducting_balls;
   // No conducting ball: the rings are not connected, whatever the backend would say.
-  s.resistance = s.conducting_balls == 0
-                     ? std::numeric_limits<double>::infinity()
-                     : electrics::resistance_between(*backend_, network_, inner_, 0);
+  s.resistance = s.conducting_balls == 0 ? std::numeric_limits<double>::infinity()
+                                         : backend_->solve_dc(network_).voltage(inner_);
   return s;
 }
 

@@ -14,8 +14,9 @@ double reduced_modulus(const mechanics::Material& a, const mechanics::Material& 
 
 double hertz_spot_area(double normal_load, double effective_radius, double modulus) {
   if (normal_load <= 0.0) return 0.0;
-  return std::numbers::pi *
-         std::pow(3.0 * normal_load * effective_radius / (4.0 * modulus), 2.0 / 3.0);
+  // x^(2/3) as cbrt(x)²: the same number, at a fraction of pow()'s cost per spot.
+  const double root = std::cbrt(3.0 * normal_load * effective_radius / (4.0 * modulus));
+  return std::numbers::pi * root * root;
 }
 
 double BallSpots::inner_total() const {
