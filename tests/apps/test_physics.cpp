@@ -1,0 +1,101 @@
+// The shipped 6208 scenes at full size (26,100 ring particles: cheap enough for CI), against
+// the rigid-ring theory, bearing kinematics and conservation laws.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "run/run.hpp"
+#include "scene/scene.hpp"
+
+namespace fs = std::filesystem;
+using namespace bearingsim::app;
+using nlohmann::json;
+
+namespace {
+
+json run(const std::string& scene, const std::vector<std::string>& overrides,
+         const std::string& tag) {
+  const fs::path out =
+      fs::temp_directory_path() / ("bearingsim_physics_" + tag + "_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  RunOptions options;
+  options.out_dir = out;
+  options.quiet = true;
+  const RunOutcome outcome = run_scene(
+      Scene::from_file(std::string(BEARINGSIM_TEST_DATA_DIR) + "/scenes/" + scene, overrides),
+      options);
+  EXPECT_EQ(outcome.status, "complete") << outcome.error;
+  fs::remove_all(out);
+  return outcome.summary;
+}
+
+const json& static_summary() {
+  static const json s = run("6208_rigid_static.toml", {}, "static");
+  return s;
+}
+
+double vertical_sum(const json& distribution) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < distribution["Q_N"].size(); ++i)
+    sum += distribution["Q_N"][i].get<double>() *
+           std::cos(distribution["psi_deg"][i].get<double>() * std::numbers::pi / 180.0);
+  return sum;
+}
+
+}  // namespace
+
+TEST(RigidStatic, SettlesToEquilibriumUnderTheLoad) {
+  const json& s = static_summary();
+  EXPECT_TRUE(s["time"]["settled"].get<bool>());
+  EXPECT_EQ(s["elements"]["total"].get<int>(), 26119);
+  // The balls' loads carry Fr: Σ Q·cos ψ = |Fr| (the cage carries nothing radially).
+  EXPECT_NEAR(vertical_sum(s["load_distribution"]), 6000.0, 0.005 * 6000.0);
+  // No clearance: the load zone is ψ ∈ (−90°, 90°), balls at 0, ±40°, ±80°.
+  EXPECT_EQ(s["load_distribution"]["loaded_balls"].get<int>(), 5);
+  EXPECT_EQ(s["theory"]["loaded_balls"].get<int>(), 5);
+}
+
+TEST(RigidStatic, FollowsTheRigidRingTheoryOfItsOwnBallLaw) {
+  // A ball meets several particles of a race, more as it presses in: the ball law is
+  // Q = K·δ^N with N > 1 even for the linear micro-contact law. N is measured apart, by
+  // one-ball compressions on the same packings; the DEM must follow the theory for that N
+  // to within the spread of the ball stiffness between places of the packing (fit_rms_log,
+  // the RMS scatter of log Q at given deflection, about 0.1).
+  const json& s = static_summary();
+  const json& law = s["theory_effective_law"];
+  const double N = law["N"].get<double>();
+  EXPECT_GT(N, 1.2);  // micro-contact stiffening is real...
+  EXPECT_LT(N, 1.8);  // ...and a bed of linear springs under a sphere tends to 3/2
+  const double qmax = s["load_distribution"]["Qmax_N"].get<double>();
+  const double scatter = law["fit_rms_log"].get<double>();
+  EXPECT_LT(scatter, 0.2);
+  EXPECT_NEAR(qmax / law["Qmax_N"].get<double>(), 1.0, scatter);
+  // Stiffening puts Qmax above the N = 1 theory (0.4476·Fr = 2685 N), as it must.
+  EXPECT_GT(qmax, s["theory"]["Qmax_N"].get<double>());
+  // The maximum sits on the ball at the south pole.
+  EXPECT_NEAR(s["load_distribution"]["psi_at_Qmax_deg"].get<double>(), 0.0, 1.0);
+}
+
+TEST(RigidDynamic, CageTurnsAtTheKinematicSpeedAndTheLoadStaysNearTheStaticOne) {
+  const json s = run("6208_rigid_dynamic.toml", {}, "dynamic");
+  // ω/2·(1 − r_b/R_pitch) once the start-up has passed.
+  EXPECT_NEAR(s["kinematics"]["cage_rad_s"].get<double>() /
+                  s["kinematics"]["cage_theory_rad_s"].get<double>(),
+              1.0, 0.02);
+  const double static_qmax = static_summary()["load_distribution"]["Qmax_N"].get<double>();
+  ASSERT_EQ(s["load_distribution_snapshots"].size(), 3u);  // t = 10, 11, 12 ms
+  for (const json& snapshot : s["load_distribution_snapshots"]) {
+    SCOPED_TRACE(snapshot["t_s"].get<double>());
+    EXPECT_NEAR(snapshot["Qmax_N"].get<double>() / static_qmax, 1.0, 0.15);
+    // Dynamic equilibrium, roughly: the balls still carry the load.
+    EXPECT_NEAR(vertical_sum(snapshot), 6000.0, 0.1 * 6000.0);
+  }
+  // The resistance is of the order of an ohm with the paper's parameters, never open.
+  EXPECT_GT(s["electrical"]["R_mean_ohm"].get<double>(), 0.5);
+  EXPECT_LT(s["electrical"]["R_mean_ohm"].get<double>(), 50.0);
+  EXPECT_EQ(s["electrical"]["open_samples"].get<int>(), 0);
+  EXPECT_EQ(s["electrical"]["samples"].get<int>(), 601);
+}
