@@ -64,12 +64,14 @@ json load_distribution_json(const RigidBearing& bearing, double t, double Fr) {
   std::vector<int> order(loads.psi.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return loads.psi[a] < loads.psi[b]; });
-  json psi = json::array(), Q = json::array(), balls = json::array(), contacts = json::array();
+  json psi = json::array(), Q = json::array(), Q_inner = json::array(), balls = json::array(),
+       contacts = json::array();
   double qmax = 0.0, psi_max = 0.0;
   int loaded = 0;
   for (int b : order) {
     psi.push_back(loads.psi[b] * 180.0 / pi);
     Q.push_back(loads.outer_Q[b]);
+    Q_inner.push_back(loads.inner_Q[b]);
     balls.push_back(b);
     contacts.push_back(json::array({loads.inner_contacts[b], loads.outer_contacts[b]}));
     if (loads.outer_Q[b] > qmax) {

@@ -139,3 +139,23 @@ TEST(RigidBearing, InvalidGeometryIsRefused) {
                             race_layer(g.inner_race_radius, 1e-4, false)),
                std::invalid_argument);
 }
+
+TEST(RigidBearing, WatchdogNamesTheBallThatLeavesTheBearing) {
+  auto config = static_config(ContactLawKind::linear, 1.0);
+  const auto& g = config.geometry;
+  RigidBearing bearing(config, race_layer(g.outer_race_radius, 1.1e-4, true),
+                       race_layer(g.inner_race_radius, 1.1e-4, false));
+  EXPECT_EQ(bearing.check_state(), "");
+  // Ball 4 thrown outwards at 2 km/s: far too fast for the race's springs to stop it
+  // within their layer at this (stable, but not for this) step.
+  const double psi = 2 * pi * 4 / 9;
+  bearing.set_ball_velocity(4, 2000.0 * std::sin(psi), -2000.0 * std::cos(psi), 0.0);
+  VerletIntegrator verlet;
+  verlet.init(bearing, 1e-7);
+  std::string problem;
+  for (int i = 0; i < 2000 && problem.empty(); ++i) {
+    verlet.step(bearing);
+    problem = bearing.check_state();
+  }
+  EXPECT_NE(problem.find("ball 4"), std::string::npos) << problem;
+}
