@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "run/run.hpp"
+#include "run/static.hpp"
 #include "run/sweep.hpp"
 #include "scene/scene.hpp"
 
@@ -59,6 +60,14 @@ int main(int argc, char** argv) {
   netlist->add_option("--electrical", electrical, "Electrical backend used while running");
   netlist->add_flag("--quiet,-q", quiet, "No progress on stderr");
 
+  CLI::App* statics = cli.add_subcommand(
+      "static",
+      "Solve a rigid-ring scene's static equilibrium directly (KINSOL), no time stepping");
+  statics->add_option("scene", scene_path, "Scene file (TOML)");
+  statics->add_option("--out", out_dir, "Output folder (summary.json)")->capture_default_str();
+  statics->add_option("--set", overrides, "Override a scene key")->take_all();
+  statics->add_flag("--quiet,-q", quiet, "Nothing on stderr but errors");
+
   CLI::App* sweep = cli.add_subcommand(
       "sweep", "Run a scene once per value of the varied keys; tabulate the summaries");
   std::vector<std::string> vary;
@@ -107,6 +116,17 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!electrical.empty()) overrides.push_back("electrical.backend=" + electrical);
+    if (*statics) {
+      const auto summary = app::run_static(load(scene_path, overrides), {out_dir, quiet});
+      if (!quiet)
+        std::fprintf(stderr,
+                     "bearingsim: static equilibrium in %.3g ms (%ld iterations); Qmax = %.6g N; "
+                     "%s/summary.json\n",
+                     summary["timing"]["solve_s"].get<double>() * 1e3,
+                     summary["solver"]["iterations"].get<long>(),
+                     summary["load_distribution"]["Qmax_N"].get<double>(), out_dir.c_str());
+      return summary["status"] == "complete" ? 0 : app::exit_run_failed;
+    }
     if (*sweep) {
       std::vector<app::Variation> variations;
       for (const auto& v : vary) variations.push_back(app::parse_variation(v));

@@ -575,6 +575,31 @@ void RigidBearing::set_ball_velocity(int ball, double vx, double vy, double spin
   ball_w_.at(ball) = spin;
 }
 
+void RigidBearing::set_static_configuration(double t, double shaft_x, double shaft_y,
+                                            std::span<const double> ball_x,
+                                            std::span<const double> ball_y) {
+  const int Z = geometry_.balls;
+  if (int(ball_x.size()) != Z || int(ball_y.size()) != Z)
+    throw std::invalid_argument("set_static_configuration: one position per ball");
+  time_ = t;
+  shaft_angle_ = config_.drive.angle_at(t);
+  shaft_w_ = 0.0;
+  shaft_x_ = shaft_x;
+  shaft_y_ = shaft_y;
+  shaft_vx_ = shaft_vy_ = 0.0;
+  for (int b = 0; b < Z; ++b) {
+    ball_x_[b] = ball_x[b];
+    ball_y_[b] = ball_y[b];
+    ball_vx_[b] = ball_vy_[b] = ball_w_[b] = 0.0;
+  }
+  std::fill(cage_w_.begin(), cage_w_.end(), 0.0);
+  for (auto& pair : cage_tangential_) pair = {0.0, 0.0};
+  update_neighbours();
+  for (auto& race_lists : lists_)
+    for (NeighbourList& list : race_lists)
+      std::fill(list.tangential.begin(), list.tangential.end(), 0.0);
+}
+
 std::string RigidBearing::check_state() const {
   const int Z = geometry_.balls;
   // A ball may sink into a race by at most half the race layer before it could pass

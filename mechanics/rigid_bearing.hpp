@@ -167,6 +167,14 @@ class RigidBearing {
   // Sets ball velocities (tests: energy conservation, impacts).
   void set_ball_velocity(int ball, double vx, double vy, double spin);
 
+  // Places the shaft and the balls, at rest, with every contact's tangential spring
+  // relaxed, at time t (which sets the load and the shaft's angle): what a static solver
+  // evaluates the forces at. Neighbour lists are updated; forces are not computed.
+  void set_static_configuration(double t, double shaft_x, double shaft_y,
+                                std::span<const double> ball_x, std::span<const double> ball_y);
+  std::span<const double> ball_force_x() const { return ball_fx_; }
+  std::span<const double> ball_force_y() const { return ball_fy_; }
+
  private:
   struct Race {
     // The race layer of a ring: the particles a ball can reach, sorted by polar angle in

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "run/run.hpp"
+#include "run/static.hpp"
 #include "scene/scene.hpp"
 
 namespace fs = std::filesystem;
@@ -77,6 +78,24 @@ TEST(RigidStatic, FollowsTheRigidRingTheoryOfItsOwnBallLaw) {
   EXPECT_GT(qmax, s["theory"]["Qmax_N"].get<double>());
   // The maximum sits on the ball at the south pole.
   EXPECT_NEAR(s["load_distribution"]["psi_at_Qmax_deg"].get<double>(), 0.0, 1.0);
+}
+
+TEST(RigidStatic, KinsolGivesTheSettledDemDistributionWithoutTimeStepping) {
+  const fs::path out =
+      fs::temp_directory_path() / ("bearingsim_kinsol_" + std::to_string(getpid()));
+  const json k = run_static(
+      Scene::from_file(std::string(BEARINGSIM_TEST_DATA_DIR) + "/scenes/6208_rigid_static.toml"),
+      {out, true});
+  fs::remove_all(out);
+  ASSERT_EQ(k["status"], "complete");
+  const json& dem = static_summary()["load_distribution"];
+  const double qmax = dem["Qmax_N"].get<double>();
+  ASSERT_EQ(k["load_distribution"]["Q_N"].size(), dem["Q_N"].size());
+  for (std::size_t i = 0; i < dem["Q_N"].size(); ++i)
+    EXPECT_NEAR(k["load_distribution"]["Q_N"][i].get<double>(), dem["Q_N"][i].get<double>(),
+                0.01 * qmax)
+        << "ball at " << dem["psi_deg"][i].get<double>() << " deg";
+  EXPECT_EQ(k["load_distribution"]["loaded_balls"].get<int>(), 5);
 }
 
 TEST(RigidDynamic, CageTurnsAtTheKinematicSpeedAndTheLoadStaysNearTheStaticOne) {

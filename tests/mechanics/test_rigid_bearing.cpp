@@ -8,6 +8,7 @@
 
 #include "bearing_fixtures.hpp"
 #include "mechanics/integrator.hpp"
+#include "mechanics/static_solver.hpp"
 #include "mechanics/theory.hpp"
 
 using namespace bearingsim::mechanics;
@@ -158,4 +159,23 @@ TEST(RigidBearing, WatchdogNamesTheBallThatLeavesTheBearing) {
     problem = bearing.check_state();
   }
   EXPECT_NE(problem.find("ball 4"), std::string::npos) << problem;
+}
+
+TEST(StaticSolver, KinsolEquilibriumMatchesRigidRingTheoryForBothLaws) {
+  for (auto [law, N] :
+       {std::pair{ContactLawKind::linear, 1.0}, std::pair{ContactLawKind::power, 1.5}}) {
+    SCOPED_TRACE(N);
+    const auto config = static_config(law, N);
+    const auto& g = config.geometry;
+    RigidBearing bearing(config, particle_under_each_ball(g.outer_race_radius, 1e-3, true, 9),
+                         particle_under_each_ball(g.inner_race_radius, 1e-3, false, 9));
+    const auto eq = solve_static_equilibrium(bearing);
+    ASSERT_TRUE(eq.solver.converged) << eq.solver.message;
+    const auto& loads = bearing.ball_loads();
+    const auto theory = rigid_ring_theory(loads.psi, 6000.0, N);
+    for (int b = 0; b < 9; ++b)
+      EXPECT_NEAR(loads.outer_Q[b], theory.Q[b], 0.005 * theory.Qmax) << b;
+    // The shaft is in equilibrium: the solver's residual is the net force.
+    EXPECT_LT(std::hypot(bearing.shaft_force_x(), bearing.shaft_force_y()), 1e-3);
+  }
 }

@@ -1,0 +1,82 @@
+#include "run/static.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "mechanics/static_solver.hpp"
+#include "mechanics/theory.hpp"
+#include "output/json_file.hpp"
+#include "run/setup.hpp"
+
+namespace bearingsim::app {
+
+using nlohmann::json;
+
+json run_static(const Scene& scene, const StaticOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const RunPlan plan = plan_run(scene);
+  RingPackings rings = make_ring_packings(plan);
+  const std::size_t particles = rings.outer.size() + rings.inner.size();
+  std::unique_ptr<mechanics::RigidBearing> bearing;
+  try {
+    bearing = std::make_unique<mechanics::RigidBearing>(plan.bearing, std::move(rings.outer),
+                                                        std::move(rings.inner));
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(e.what());
+  }
+  const auto eq = mechanics::solve_static_equilibrium(*bearing);
+  const auto& loads = bearing->ball_loads();
+  const double Fr = std::hypot(plan.bearing.drive.load_x, plan.bearing.drive.load_y);
+  const double pi = std::numbers::pi;
+
+  std::vector<int> order(loads.psi.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return loads.psi[a] < loads.psi[b]; });
+  json psi = json::array(), Q = json::array(), Q_theory = json::array();
+  double qmax = 0.0;
+  int loaded = 0;
+  const double N = plan.bearing.contact.exponent_used();
+  const auto theory = mechanics::rigid_ring_theory(
+      loads.psi, Fr, N, plan.bearing.geometry.clearance, bearing->shaft_deflection());
+  for (int b : order) {
+    psi.push_back(loads.psi[b] * 180.0 / pi);
+    Q.push_back(loads.outer_Q[b]);
+    Q_theory.push_back(theory.Q[b]);
+    qmax = std::max(qmax, loads.outer_Q[b]);
+    if (loads.outer_Q[b] > 1e-3 * std::max(1.0, Fr)) ++loaded;
+  }
+  json summary;
+  summary["status"] = eq.solver.converged ? "complete" : "failed";
+  if (!eq.solver.converged) summary["error"] = "KINSOL did not converge: " + eq.solver.message;
+  summary["scene"] = {
+      {"name", plan.name}, {"origin", scene.origin()}, {"overrides", scene.overrides()}};
+  summary["method"] =
+      "static equilibrium, KINSOL (Newton, dense difference-quotient Jacobian, line search)";
+  summary["elements"] = {{"balls", plan.bearing.geometry.balls},
+                         {"ring_particles", particles},
+                         {"total", std::size_t(2 * plan.bearing.geometry.balls + 1) + particles}};
+  summary["load_distribution"] = {{"psi_deg", psi},
+                                  {"Q_N", Q},
+                                  {"Qmax_N", qmax},
+                                  {"loaded_balls", loaded},
+                                  {"shaft_deflection_m", bearing->shaft_deflection()}};
+  summary["theory"] = {
+      {"Qmax_N", theory.Qmax}, {"epsilon", theory.epsilon}, {"N", N}, {"Q_N", Q_theory}};
+  summary["solver"] = {{"converged", eq.solver.converged},
+                       {"flag", eq.solver.message},
+                       {"iterations", eq.solver.iterations},
+                       {"residual_evaluations", eq.solver.residual_evaluations},
+                       {"scaled_residual_norm", eq.solver.residual_norm},
+                       {"unknowns", 2 + plan.bearing.geometry.balls}};
+  summary["timing"] = {
+      {"solve_s", eq.seconds},
+      {"wall_s",
+       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count()}};
+  std::filesystem::create_directories(options.out_dir);
+  output::write_json_atomically(options.out_dir / "summary.json", summary);
+  return summary;
+}
+
+}  // namespace bearingsim::app

@@ -1,0 +1,23 @@
+// `bearingsim static`: the rigid-ring bearing's static equilibrium solved directly
+// (KINSOL), in milliseconds, without time stepping.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+#include "scene/scene.hpp"
+
+namespace bearingsim::app {
+
+struct StaticOptions {
+  std::filesystem::path out_dir = "out";
+  bool quiet = false;
+};
+
+// Writes out_dir/summary.json (load_distribution, theory, solver, timing) and returns it.
+// Throws SceneError for bad input; a solve that does not converge is reported in the
+// summary (status "failed") and by the CLI's exit code 3.
+nlohmann::json run_static(const Scene& scene, const StaticOptions& options);
+
+}  // namespace bearingsim::app
