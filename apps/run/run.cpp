@@ -17,6 +17,7 @@
 #include "electrics/backend.hpp"
 #include "mechanics/ball_race_law.hpp"
 #include "mechanics/integrator.hpp"
+#include "mechanics/static_solver.hpp"
 #include "mechanics/theory.hpp"
 #include "output/h5file.hpp"
 #include "output/json_file.hpp"
@@ -176,6 +177,17 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
     os << "time.dt: " << plan.dt << " s is above this scene's stable limit " << dt_critical
        << " s (explicit scheme; lower time.dt)";
     throw SceneError(os.str());
+  }
+
+  json initial_state = {{"kind", "rest"}};
+  if (plan.start_from_equilibrium) {
+    const auto eq = mechanics::solve_static_equilibrium(bearing);
+    if (!eq.solver.converged)
+      throw SceneError("time.initial_state = \"equilibrium\": the static solve did not converge (" +
+                       eq.solver.message + ")");
+    initial_state = {{"kind", "equilibrium"},
+                     {"solver_iterations", eq.solver.iterations},
+                     {"solve_s", eq.seconds}};
   }
 
   // --- electrical coupling ------------------------------------------------------------
@@ -460,6 +472,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
                      {"simulated_s", bearing.time()},
                      {"requested_s", plan.duration},
                      {"settled", settled},
+                     {"initial_state", initial_state},
                      {"integrator", integrator->name()}};
   summary["load_distribution"] = load_distribution_json(bearing, bearing.time(), Fr);
   summary["load_distribution_snapshots"] = snapshots;

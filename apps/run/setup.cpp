@@ -207,6 +207,8 @@ RunPlan plan_run(const Scene& scene) {
   plan.duration = scene.number("time.duration");
   plan.integrator = scene.string("time.integrator");
   plan.stop_when_settled = scene.boolean("time.stop_when_settled");
+  plan.start_from_equilibrium = scene.string("time.initial_state") == "equilibrium";
+  if (plan.start_from_equilibrium) d.load_ramp = 0.0;  // the full load is on from t = 0
   plan.settle_tolerance = scene.number("time.settle_tolerance");
   require(plan.dt > 0.0, "time.dt", "must be positive", plan.dt);
   require(plan.duration > 0.0, "time.duration", "must be positive", plan.duration);

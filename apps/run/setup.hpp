@@ -41,6 +41,7 @@ struct RunPlan {
   double dt = 1e-8, duration = 0.012;
   std::string integrator = "verlet";
   bool stop_when_settled = false;
+  bool start_from_equilibrium = false;
   double settle_tolerance = 1e-6;
   OutputPlan output;
   ElectricalPlan electrical;

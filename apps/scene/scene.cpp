@@ -85,6 +85,14 @@ std::vector<KeySpec> make_keys() {
       {"time.dt", K::number, "1e-8", "s", "Time step; refused above the computed stable limit."},
       {"time.duration", K::number, "0.012", "s", "Simulated time."},
       {"time.integrator", K::string, "\"verlet\"", "-", "Time integrator.", {"verlet"}},
+      {"time.initial_state",
+       K::string,
+       "\"rest\"",
+       "-",
+       "rest: balls on the pitch circle, the load ramped on over load.ramp; equilibrium: start "
+       "from the static equilibrium under the full load, solved directly (KINSOL), with no "
+       "settling transient (load.ramp is then ignored).",
+       {"rest", "equilibrium"}},
       {"time.stop_when_settled", K::boolean, "false", "-",
        "Stop early once the bearing is at rest under its load (static scenes)."},
       {"time.settle_tolerance", K::number, "1e-6", "-",

@@ -155,3 +155,26 @@ TEST(HardCases, FrictionlessUndampedRunsStayBounded) {
   ASSERT_EQ(o.status, "complete") << o.error;
   expect_finite(o.summary);
 }
+
+TEST(InitialState, EquilibriumStartCarriesTheLoadFromTheFirstFrame) {
+  const fs::path out =
+      fs::temp_directory_path() / ("bearingsim_eqstart_" + std::to_string(getpid()));
+  RunOptions options;
+  options.out_dir = out;
+  options.quiet = true;
+  const RunOutcome o =
+      run_scene(Scene::embedded_default(small({"time.initial_state=equilibrium"})), options);
+  ASSERT_EQ(o.status, "complete") << o.error;
+  EXPECT_EQ(o.summary["time"]["initial_state"]["kind"], "equilibrium");
+  auto file = bearingsim::output::H5File::open_read_only(out / "results.h5");
+  const auto inner = file.read_double_series("/observables/ball_load_inner");
+  const auto psi = file.read_double_series("/observables/ball_psi");
+  ASSERT_GT(inner.frames(), 1u);
+  double sum = 0.0;
+  for (std::size_t b = 0; b < 9; ++b) sum += inner.value.values[b] * std::cos(psi.value.values[b]);
+  // Frame 0, t = 0: no settling transient. (The shaft's balance is exact in the solve; Q is
+  // the radial part of each ball's micro-contact forces, whose normals lean a little off
+  // the radial line, hence the 0.5 %.)
+  EXPECT_NEAR(sum, 6000.0, 5e-3 * 6000.0);
+  fs::remove_all(out);
+}
