@@ -9,6 +9,7 @@
 
 #include "run/run.hpp"
 #include "run/static.hpp"
+#include "run/study.hpp"
 #include "run/sweep.hpp"
 #include "scene/scene.hpp"
 
@@ -68,9 +69,30 @@ int main(int argc, char** argv) {
   statics->add_option("--set", overrides, "Override a scene key")->take_all();
   statics->add_flag("--quiet,-q", quiet, "Nothing on stderr but errors");
 
+  std::vector<std::string> vary;
+  CLI::App* study = cli.add_subcommand("study",
+                                       "What accuracy costs in time: vary settings, measure error "
+                                       "against a reference and wall time");
+  std::vector<std::string> reference;
+  study->add_option("scene", scene_path, "Scene file (TOML)");
+  study->add_option("--vary", vary, "KEY=V1,V2,... (several: every combination)")
+      ->required()
+      ->take_all();
+  study
+      ->add_option("--reference", reference,
+                   "The reference's settings KEY=VALUE (several allowed); default for a static "
+                   "scene: the KINSOL equilibrium")
+      ->take_all()
+      ->delimiter(',');
+  study
+      ->add_option("--out", out_dir,
+                   "Output folder (study.csv, study.md, study.json, one subfolder per run)")
+      ->capture_default_str();
+  study->add_option("--set", overrides, "Override a scene key")->take_all();
+  study->add_flag("--quiet,-q", quiet, "No progress on stderr");
+
   CLI::App* sweep = cli.add_subcommand(
       "sweep", "Run a scene once per value of the varied keys; tabulate the summaries");
-  std::vector<std::string> vary;
   sweep->add_option("scene", scene_path, "Scene file (TOML)");
   sweep->add_option("--vary", vary, "KEY=V1,V2,... (several: every combination)")
       ->required()
@@ -126,6 +148,15 @@ int main(int argc, char** argv) {
                      summary["solver"]["iterations"].get<long>(),
                      summary["load_distribution"]["Qmax_N"].get<double>(), out_dir.c_str());
       return summary["status"] == "complete" ? 0 : app::exit_run_failed;
+    }
+    if (*study) {
+      std::vector<app::Variation> variations;
+      for (const auto& v : vary) variations.push_back(app::parse_variation(v));
+      app::StudyOptions options;
+      options.out_dir = out_dir;
+      options.quiet = quiet;
+      options.reference = reference;
+      return app::run_study(scene_path, overrides, variations, options);
     }
     if (*sweep) {
       std::vector<app::Variation> variations;

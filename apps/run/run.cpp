@@ -310,7 +310,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
 
   RunOutcome outcome;
   json snapshots = json::array();
-  std::vector<double> cage_times, cage_speeds;
+  std::vector<double> cage_times, cage_speeds, frame_qmax;
   const double Fr = std::hypot(plan.bearing.drive.load_x, plan.bearing.drive.load_y);
   const double element_count = double(2 * Z + 1) + double(outer_n + inner_n);
   std::vector<double> frame(2 * z);
@@ -330,6 +330,8 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
     cage_speed.append(step, t, &w);
     cage_times.push_back(t);
     cage_speeds.push_back(w);
+    frame_qmax.push_back(*std::max_element(bearing.ball_loads().outer_Q.begin(),
+                                           bearing.ball_loads().outer_Q.end()));
     const auto& loads = bearing.ball_loads();
     ball_psi.append(step, t, loads.psi.data());
     ball_load.append(step, t, loads.outer_Q.data());
@@ -476,6 +478,28 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
                      {"integrator", integrator->name()}};
   summary["load_distribution"] = load_distribution_json(bearing, bearing.time(), Fr);
   summary["load_distribution_snapshots"] = snapshots;
+  {
+    // Qmax over the output frames once the load (and speed) ramps are done: what a study
+    // compares, since an instant's Qmax moves as balls roll over particles.
+    const double from = plan.electrical.statistics_from;
+    double sum = 0.0, sum2 = 0.0, lo = 1e300, hi = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < cage_times.size(); ++i) {
+      if (cage_times[i] < from - 0.5 * plan.dt) continue;
+      sum += frame_qmax[i];
+      sum2 += frame_qmax[i] * frame_qmax[i];
+      lo = std::min(lo, frame_qmax[i]);
+      hi = std::max(hi, frame_qmax[i]);
+      ++n;
+    }
+    if (n > 0) {
+      const double mean = sum / n;
+      summary["load_statistics"] = {
+          {"from_s", from},      {"frames", n},
+          {"Qmax_mean_N", mean}, {"Qmax_std_N", std::sqrt(std::max(0.0, sum2 / n - mean * mean))},
+          {"Qmax_min_N", lo},    {"Qmax_max_N", hi}};
+    }
+  }
   if (!plan.output.skipped_snapshots.empty())
     summary["skipped_snapshots_s"] = plan.output.skipped_snapshots;
   summary["theory"] = theory_json(bearing, plan);

@@ -29,7 +29,9 @@ const std::vector<std::pair<std::string, std::string>> kColumns = {
     {"wall_s", "/timing/wall_s"},
 };
 
-std::string folder_name(const std::vector<std::pair<std::string, std::string>>& combo) {
+}  // namespace
+
+std::string folder_name(const Combination& combo) {
   std::string name;
   for (const auto& [k, v] : combo) {
     if (!name.empty()) name += "_";
@@ -41,7 +43,20 @@ std::string folder_name(const std::vector<std::pair<std::string, std::string>>& 
   return name;
 }
 
-}  // namespace
+std::vector<Combination> combinations(const std::vector<Variation>& variations) {
+  std::vector<Combination> combos = {{}};
+  for (const Variation& v : variations) {
+    std::vector<Combination> next;
+    for (const auto& c : combos)
+      for (const std::string& value : v.values) {
+        auto extended = c;
+        extended.emplace_back(v.key, value);
+        next.push_back(extended);
+      }
+    combos = std::move(next);
+  }
+  return combos;
+}
 
 Variation parse_variation(const std::string& text) {
   const auto eq = text.find('=');
@@ -60,18 +75,7 @@ Variation parse_variation(const std::string& text) {
 int run_sweep(const std::string& scene_path, const std::vector<std::string>& overrides,
               const std::vector<Variation>& variations, const SweepOptions& options) {
   if (variations.empty()) throw SceneError("sweep: give at least one --vary KEY=V1,V2,...");
-  // The cartesian product of the variations.
-  std::vector<std::vector<std::pair<std::string, std::string>>> combos = {{}};
-  for (const Variation& v : variations) {
-    std::vector<std::vector<std::pair<std::string, std::string>>> next;
-    for (const auto& c : combos)
-      for (const std::string& value : v.values) {
-        auto extended = c;
-        extended.emplace_back(v.key, value);
-        next.push_back(extended);
-      }
-    combos = std::move(next);
-  }
+  const std::vector<Combination> combos = combinations(variations);
   auto scene_for = [&](const auto& combo) {
     std::vector<std::string> all = overrides;
     for (const auto& [k, v] : combo) all.push_back(k + "=" + v);

@@ -19,6 +19,11 @@ struct Variation {
 // "load.Fr=-2000,-4000" → {load.Fr, {-2000, -4000}}; throws SceneError when malformed.
 Variation parse_variation(const std::string& text);
 
+// One run's settings: (key, value) pairs, and the folder name they make ("k1=v1_k2=v2").
+using Combination = std::vector<std::pair<std::string, std::string>>;
+std::vector<Combination> combinations(const std::vector<Variation>& variations);
+std::string folder_name(const Combination& combination);
+
 struct SweepOptions {
   std::filesystem::path out_dir = "sweep";
   bool quiet = false;

@@ -1,0 +1,207 @@
+#include "run/study.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "output/json_file.hpp"
+#include "run/setup.hpp"
+#include "run/static.hpp"
+
+namespace bearingsim::app {
+namespace {
+
+using nlohmann::json;
+
+double number_at(const json& j, const std::string& pointer) {
+  const json::json_pointer p(pointer);
+  if (!j.contains(p) || !j[p].is_number()) return std::nan("");
+  return j[p].get<double>();
+}
+
+double relative(double value, double reference) {
+  if (!std::isfinite(value) || !std::isfinite(reference) || reference == 0.0) return std::nan("");
+  return std::abs(value - reference) / std::abs(reference);
+}
+
+// The largest difference of the per-ball loads, as a fraction of the reference's Qmax.
+double distribution_error(const json& run, const json& reference) {
+  const json& a = run["load_distribution"]["Q_N"];
+  const json& b = reference["load_distribution"]["Q_N"];
+  if (!a.is_array() || !b.is_array() || a.size() != b.size()) return std::nan("");
+  const double qmax = reference["load_distribution"]["Qmax_N"].get<double>();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    worst = std::max(worst, std::abs(a[i].get<double>() - b[i].get<double>()) / qmax);
+  return worst;
+}
+
+double first_peak(const json& summary) {
+  const json::json_pointer p("/electrical/spectrum_peaks_hz");
+  if (!summary.contains(p) || summary[p].empty()) return std::nan("");
+  return summary[p][0].get<double>();
+}
+
+std::string cell(double v) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+int run_study(const std::string& scene_path, const std::vector<std::string>& overrides,
+              const std::vector<Variation>& variations, const StudyOptions& options) {
+  if (variations.empty()) throw SceneError("study: give at least one --vary KEY=V1,V2,...");
+  const std::vector<Combination> combos = combinations(variations);
+  auto scene_for = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> all = overrides;
+    all.insert(all.end(), extra.begin(), extra.end());
+    return scene_path.empty() ? Scene::embedded_default(all) : Scene::from_file(scene_path, all);
+  };
+  auto settings = [](const Combination& c) {
+    std::vector<std::string> out;
+    for (const auto& [k, v] : c) out.push_back(k + "=" + v);
+    return out;
+  };
+  const bool is_static = plan_run(scene_for({})).bearing.drive.speed == 0.0;
+  if (options.reference.empty() && !is_static)
+    throw SceneError(
+        "study: a dynamic scene needs --reference KEY=VALUE,... (e.g. the finest time.dt)");
+  for (const auto& combo : combos) {
+    try {
+      plan_run(scene_for(settings(combo)));
+    } catch (const SceneError& e) {
+      throw SceneError("study " + folder_name(combo) + ": " + e.what());
+    }
+  }
+  std::filesystem::create_directories(options.out_dir);
+
+  // --- the reference ---------------------------------------------------------------------
+  json reference;
+  std::string reference_kind;
+  if (options.reference.empty()) {
+    reference_kind = "static equilibrium (KINSOL)";
+    reference = run_static(scene_for({}), {options.out_dir / "reference", options.quiet});
+  } else {
+    reference_kind = "run with";
+    for (const auto& r : options.reference) reference_kind += " " + r;
+    if (!options.quiet) std::fprintf(stderr, "study: reference run (%s)\n", reference_kind.c_str());
+    RunOptions ro;
+    ro.out_dir = options.out_dir / "reference";
+    ro.quiet = options.quiet;
+    const RunOutcome outcome = run_scene(scene_for(options.reference), ro);
+    if (outcome.exit_code != exit_ok) {
+      std::fprintf(stderr, "bearingsim: error: study: the reference run did not complete: %s\n",
+                   outcome.error.c_str());
+      return outcome.exit_code;
+    }
+    reference = outcome.summary;
+  }
+  const double ref_qmax = is_static ? number_at(reference, "/load_distribution/Qmax_N")
+                                    : number_at(reference, "/load_statistics/Qmax_mean_N");
+
+  // --- the runs --------------------------------------------------------------------------
+  json rows = json::array();
+  for (std::size_t i = 0; i < combos.size(); ++i) {
+    const std::string name = folder_name(combos[i]);
+    if (!options.quiet)
+      std::fprintf(stderr, "study: run %zu/%zu: %s\n", i + 1, combos.size(), name.c_str());
+    RunOptions ro;
+    ro.out_dir = options.out_dir / name;
+    ro.quiet = options.quiet;
+    const RunOutcome o = run_scene(scene_for(settings(combos[i])), ro);
+    json row;
+    for (const auto& [k, v] : combos[i]) row[k] = v;
+    row["folder"] = name;
+    row["status"] = o.status;
+    const json& s = o.summary;
+    const double qmax = is_static ? number_at(s, "/load_distribution/Qmax_N")
+                                  : number_at(s, "/load_statistics/Qmax_mean_N");
+    row["Qmax_N"] = qmax;
+    row["Qmax_error"] = relative(qmax, ref_qmax);
+    row["distribution_error"] = is_static ? distribution_error(s, reference) : std::nan("");
+    row["R_mean_error"] = relative(number_at(s, "/electrical/R_mean_ohm"),
+                                   number_at(reference, "/electrical/R_mean_ohm"));
+    row["R_rms_error"] = relative(number_at(s, "/electrical/R_rms_ohm"),
+                                  number_at(reference, "/electrical/R_rms_ohm"));
+    row["peak_error"] = relative(first_peak(s), first_peak(reference));
+    row["wall_s"] = number_at(s, "/timing/wall_s");
+    row["loop_s"] = number_at(s, "/timing/loop_s");
+    // The figure a run is judged by: its worst error among Qmax and mean R.
+    double worst = 0.0;
+    for (const char* key : {"Qmax_error", "R_mean_error"})
+      if (row[key].is_number() && std::isfinite(row[key].get<double>()))
+        worst = std::max(worst, row[key].get<double>());
+    row["error"] = worst;
+    for (auto& [k, v] : row.items())
+      if (v.is_number_float() && !std::isfinite(v.get<double>())) v = nullptr;
+    rows.push_back(row);
+  }
+  // Pareto front: no other run is at least as accurate and at least as fast, and better in one.
+  for (auto& a : rows) {
+    bool dominated = false;
+    for (const auto& b : rows) {
+      if (&a == &b || a["status"] != "complete" || b["status"] != "complete") continue;
+      const double ea = a["error"].get<double>(), eb = b["error"].get<double>();
+      const double ta = a["loop_s"].get<double>(), tb = b["loop_s"].get<double>();
+      if (eb <= ea && tb <= ta && (eb < ea || tb < ta)) dominated = true;
+    }
+    a["pareto"] = a["status"] == "complete" && !dominated;
+  }
+
+  // --- the table -------------------------------------------------------------------------
+  std::vector<std::string> keys;
+  for (const Variation& v : variations) keys.push_back(v.key);
+  const std::vector<std::string> columns = {"Qmax_N",       "Qmax_error",  "distribution_error",
+                                            "R_mean_error", "R_rms_error", "peak_error",
+                                            "error",        "loop_s",      "wall_s"};
+  std::ofstream csv(options.out_dir / "study.csv");
+  std::ofstream md(options.out_dir / "study.md");
+  md << "Reference: " << reference_kind << ". Errors are relative to it; `error` is the worst of "
+     << "Qmax_error and R_mean_error; `loop_s` the time-stepping wall time; * marks the Pareto "
+        "front.\n\n|";
+  for (const auto& k : keys) {
+    csv << k << ",";
+    md << " " << k << " |";
+  }
+  csv << "status,pareto";
+  md << " status | pareto |";
+  for (const auto& c : columns) {
+    csv << "," << c;
+    md << " " << c << " |";
+  }
+  csv << "\n";
+  md << "\n|" << std::string("---|").substr(0);
+  for (std::size_t i = 1; i < keys.size() + 2 + columns.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& row : rows) {
+    md << "|";
+    for (const auto& k : keys) {
+      csv << row[k].get<std::string>() << ",";
+      md << " " << row[k].get<std::string>() << " |";
+    }
+    const bool front = row["pareto"].get<bool>();
+    csv << row["status"].get<std::string>() << "," << (front ? "1" : "0");
+    md << " " << row["status"].get<std::string>() << " | " << (front ? "*" : "") << " |";
+    for (const auto& c : columns) {
+      const std::string v = row[c].is_number() ? cell(row[c].get<double>()) : "";
+      csv << "," << v;
+      md << " " << v << " |";
+    }
+    csv << "\n";
+    md << "\n";
+  }
+  json table = {{"reference", reference_kind},
+                {"reference_summary", reference},
+                {"varied", keys},
+                {"runs", rows}};
+  output::write_json_atomically(options.out_dir / "study.json", table);
+  return exit_ok;
+}
+
+}  // namespace bearingsim::app
