@@ -284,3 +284,26 @@ TEST(Cli, EveryBackendGivesTheSameResistanceOnEverySample) {
   }
   EXPECT_GT(finite, 40);  // most samples of both comparisons conduct
 }
+
+TEST(Cli, StudyOfAStaticSceneMeasuresErrorAgainstKinsolAndMarksTheParetoFront) {
+  const fs::path out = fresh_dir("study");
+  const std::string scene =
+      std::string(BEARINGSIM_TEST_DATA_DIR) + "/scenes/6208_rigid_static.toml";
+  const Result r = cli("study " + scene + " --vary time.dt=2e-8,8e-8 --set rings.particles=3000 " +
+                       "--set output.effective_law=false --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(out / "study.json");
+  const json t = json::parse(in);
+  ASSERT_EQ(t["runs"].size(), 2u);
+  int front = 0;
+  for (const json& row : t["runs"]) {
+    EXPECT_EQ(row["status"], "complete");
+    // Settled at any stable step, the DEM is the KINSOL equilibrium of the same packings.
+    EXPECT_LT(row["Qmax_error"].get<double>(), 0.01) << row.dump();
+    EXPECT_LT(row["distribution_error"].get<double>(), 0.02) << row.dump();
+    front += row["pareto"].get<bool>();
+  }
+  EXPECT_GE(front, 1);
+  EXPECT_TRUE(fs::exists(out / "study.csv"));
+  EXPECT_TRUE(fs::exists(out / "study.md"));
+}
