@@ -21,6 +21,7 @@
 #include "mechanics/theory.hpp"
 #include "output/h5file.hpp"
 #include "output/json_file.hpp"
+#include "run/ball_table.hpp"
 #include "run/progress.hpp"
 #include "run/setup.hpp"
 
@@ -62,17 +63,11 @@ double loaded_threshold(double Fr) {
 // One instant of the load distribution, as the summary holds it.
 json load_distribution_json(const RigidBearing& bearing, double t, double Fr) {
   const auto& loads = bearing.ball_loads();
-  std::vector<int> order(loads.psi.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return loads.psi[a] < loads.psi[b]; });
-  json psi = json::array(), Q = json::array(), Q_inner = json::array(), balls = json::array(),
-       contacts = json::array();
+  const std::vector<int> order = balls_by_psi(loads.psi);
+  json balls = json::array(), contacts = json::array();
   double qmax = 0.0, psi_max = 0.0;
   int loaded = 0;
   for (int b : order) {
-    psi.push_back(loads.psi[b] * 180.0 / pi);
-    Q.push_back(loads.outer_Q[b]);
-    Q_inner.push_back(loads.inner_Q[b]);
     balls.push_back(b);
     contacts.push_back(json::array({loads.inner_contacts[b], loads.outer_contacts[b]}));
     if (loads.outer_Q[b] > qmax) {
@@ -82,8 +77,9 @@ json load_distribution_json(const RigidBearing& bearing, double t, double Fr) {
     if (loads.outer_Q[b] > loaded_threshold(Fr)) ++loaded;
   }
   return {{"t_s", t},
-          {"psi_deg", psi},
-          {"Q_N", Q},
+          {"psi_deg", in_order(order, loads.psi, 180.0 / pi)},
+          {"Q_N", in_order(order, loads.outer_Q)},
+          {"Q_inner_N", in_order(order, loads.inner_Q)},
           {"ball", balls},
           {"Qmax_N", qmax},
           {"psi_at_Qmax_deg", psi_max},
@@ -103,11 +99,7 @@ json theory_json(const RigidBearing& bearing, const RunPlan& plan) {
     return j;
   }
   const auto t = mechanics::rigid_ring_theory(loads.psi, Fr, N, Pd, deflection);
-  std::vector<int> order(loads.psi.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return loads.psi[a] < loads.psi[b]; });
-  json Q = json::array();
-  for (int b : order) Q.push_back(t.Q[b]);
+  const json Q = in_order(balls_by_psi(loads.psi), t.Q);
   j = {{"Qmax_N", t.Qmax},
        {"epsilon", t.epsilon},
        {"N", N},
@@ -514,12 +506,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
     const auto t =
         mechanics::rigid_ring_theory(ball_loads.psi, Fr, law.exponent,
                                      plan.bearing.geometry.clearance, bearing.shaft_deflection());
-    std::vector<int> order(ball_loads.psi.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
-    std::sort(order.begin(), order.end(),
-              [&](int a, int b) { return ball_loads.psi[a] < ball_loads.psi[b]; });
-    json Q = json::array();
-    for (int b : order) Q.push_back(t.Q[b]);
+    const json Q = in_order(balls_by_psi(ball_loads.psi), t.Q);
     summary["theory_effective_law"] = {{"N", law.exponent},
                                        {"K", law.stiffness},
                                        {"fit_rms_log", law.fit_rms},

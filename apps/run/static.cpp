@@ -8,6 +8,7 @@
 #include "mechanics/static_solver.hpp"
 #include "mechanics/theory.hpp"
 #include "output/json_file.hpp"
+#include "run/ball_table.hpp"
 #include "run/setup.hpp"
 
 namespace bearingsim::app {
@@ -31,19 +32,15 @@ json run_static(const Scene& scene, const StaticOptions& options) {
   const double Fr = std::hypot(plan.bearing.drive.load_x, plan.bearing.drive.load_y);
   const double pi = std::numbers::pi;
 
-  std::vector<int> order(loads.psi.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return loads.psi[a] < loads.psi[b]; });
-  json psi = json::array(), Q = json::array(), Q_theory = json::array();
+  const std::vector<int> order = balls_by_psi(loads.psi);
+  const json psi = in_order(order, loads.psi, 180.0 / pi), Q = in_order(order, loads.outer_Q);
   double qmax = 0.0;
   int loaded = 0;
   const double N = plan.bearing.contact.exponent_used();
   const auto theory = mechanics::rigid_ring_theory(
       loads.psi, Fr, N, plan.bearing.geometry.clearance, bearing->shaft_deflection());
+  const json Q_theory = in_order(order, theory.Q);
   for (int b : order) {
-    psi.push_back(loads.psi[b] * 180.0 / pi);
-    Q.push_back(loads.outer_Q[b]);
-    Q_theory.push_back(theory.Q[b]);
     qmax = std::max(qmax, loads.outer_Q[b]);
     if (loads.outer_Q[b] > 1e-3 * std::max(1.0, Fr)) ++loaded;
   }
