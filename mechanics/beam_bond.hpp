@@ -93,9 +93,11 @@ inline BeamEndLoads beam_end_loads(const BeamStiffness& k, double n0x, double n0
   // Material directions: n0 turned by θi and θj.
   const double mix = ci * n0x - si * n0y, miy = si * n0x + ci * n0y;
   const double mjx = cj * n0x - sj * n0y, mjy = sj * n0x + cj * n0y;
-  // β = angle from n to m: sin = n × m, cos = n · m.
-  const double beta_i = small_atan((nx * miy - ny * mix) / (nx * mix + ny * miy));
-  const double beta_j = small_atan((nx * mjy - ny * mjx) / (nx * mjx + ny * mjy));
+  // β = angle from n to m: sin = n × m, cos = n · m; tan β from one division for both.
+  const double ci_ = nx * mix + ny * miy, cj_ = nx * mjx + ny * mjy;
+  const double inv_cc = 1.0 / (ci_ * cj_);
+  const double beta_i = small_atan((nx * miy - ny * mix) * cj_ * inv_cc);
+  const double beta_j = small_atan((nx * mjy - ny * mjx) * ci_ * inv_cc);
   double stretch = len - k.length;
   double bi = beta_i, bj = beta_j;
   if constexpr (kDamping) {

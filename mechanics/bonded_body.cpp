@@ -156,17 +156,11 @@ BondedBody::BondedBody(const Packing& packing, const BondedBodySettings& setting
     ++inc_start_[bond_j_[b] + 1];
   }
   std::partial_sum(inc_start_.begin(), inc_start_.end(), inc_start_.begin());
-  inc_bond_.resize(2 * nb);
   inc_slot_.resize(2 * nb);
-  inc_sign_.resize(2 * nb);
   std::vector<std::int32_t> fill(inc_start_.begin(), inc_start_.end() - 1);
   for (std::size_t b = 0; b < nb; ++b) {
-    const std::int32_t ei = fill[bond_i_[b]]++, ej = fill[bond_j_[b]]++;
-    inc_bond_[ei] = inc_bond_[ej] = static_cast<std::int32_t>(b);
-    inc_slot_[ei] = static_cast<std::int32_t>(2 * b);
-    inc_slot_[ej] = static_cast<std::int32_t>(2 * b + 1);
-    inc_sign_[ei] = 1.0;
-    inc_sign_[ej] = -1.0;
+    inc_slot_[fill[bond_i_[b]]++] = static_cast<std::int32_t>(2 * b);
+    inc_slot_[fill[bond_j_[b]]++] = static_cast<std::int32_t>(2 * b + 1);
   }
   select_kernels();
   compute_forces();
@@ -287,51 +281,58 @@ void BondedBody::bond_pass() {
   }
 }
 
-// Half kick with the current resultants, then the drift (and the orientation vectors).
+namespace {
+
+// Half kick of one degree of freedom; mass-proportional damping on free ones only (a
+// prescribed velocity stays).
+template <bool kGlobalDamping>
+inline double kicked(double v, double f, double inv_m, double h, double ch) {
+  double out = v + h * f * inv_m;
+  if constexpr (kGlobalDamping) out -= (inv_m > 0.0 ? ch : 0.0) * v;
+  return out;
+}
+
+// Turns (c, s) by the angle a: cos a, sin a by series (|a| < 0.05 below the stable step:
+// exact to rounding), then one Newton step towards unit length so that rounding does not
+// accumulate over millions of steps.
+inline void turn(double& c, double& s, double a) {
+  const double a2 = a * a;
+  const double ca = 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0)));
+  const double sa = a * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0))));
+  const double cn = c * ca - s * sa, sn = s * ca + c * sa;
+  const double f = 1.5 - 0.5 * (cn * cn + sn * sn);
+  c = cn * f;
+  s = sn * f;
+}
+
+}  // namespace
+
+// Half kick with the current resultants, then the drift (the first pass of a run).
 template <bool kGlobalDamping>
 void BondedBody::kick_drift(double h, double dt) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
   const double ch = settings_.global_damping * h;
   BONDED_OMP("omp for schedule(static)")
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    double vxi = vx_[i] + h * fx_[i] * inv_mx_[i];
-    double vyi = vy_[i] + h * fy_[i] * inv_my_[i];
-    double wi = w_[i] + h * tq_[i] * inv_j_[i];
-    if constexpr (kGlobalDamping) {
-      // damping acts on free degrees of freedom only (a prescribed velocity stays)
-      vxi -= (inv_mx_[i] > 0.0 ? ch : 0.0) * vx_[i];
-      vyi -= (inv_my_[i] > 0.0 ? ch : 0.0) * vy_[i];
-      wi -= (inv_j_[i] > 0.0 ? ch : 0.0) * w_[i];
-    }
+    const double vxi = kicked<kGlobalDamping>(vx_[i], fx_[i], inv_mx_[i], h, ch);
+    const double vyi = kicked<kGlobalDamping>(vy_[i], fy_[i], inv_my_[i], h, ch);
+    const double wi = kicked<kGlobalDamping>(w_[i], tq_[i], inv_j_[i], h, ch);
     vx_[i] = vxi;
     vy_[i] = vyi;
     w_[i] = wi;
     x_[i] += vxi * dt;
     y_[i] += vyi * dt;
-    const double a = wi * dt;
-    th_[i] += a;
-    // cos a, sin a by series (|a| < 0.05 below the stable step: exact to rounding)
-    const double a2 = a * a;
-    const double ca = 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0)));
-    const double sa = a * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0))));
-    double ci = co_[i] * ca - si_[i] * sa;
-    double si = si_[i] * ca + co_[i] * sa;
-    // one Newton step towards unit length keeps rounding from accumulating
-    const double f = 1.5 - 0.5 * (ci * ci + si * si);
-    co_[i] = ci * f;
-    si_[i] = si * f;
+    th_[i] += wi * dt;
+    turn(co_[i], si_[i], wi * dt);
   }
 }
 
-// Resultants from the bonds' slots in incidence order, external loads, then half kick.
 template <bool kGlobalDamping>
-void BondedBody::gather_kick(double h) {
+void BondedBody::gather_kick(double h2, double h1, double dt) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
-  const double ch = settings_.global_damping * h;
+  const double ch2 = settings_.global_damping * h2, ch1 = settings_.global_damping * h1;
   const std::int32_t* __restrict start = inc_start_.data();
-  const std::int32_t* __restrict ib = inc_bond_.data();
-  const std::int32_t* __restrict is = inc_slot_.data();
-  const double* __restrict sg = inc_sign_.data();
+  const std::int32_t* __restrict slot = inc_slot_.data();
   const double* __restrict bfx = bond_fx_.data();
   const double* __restrict bfy = bond_fy_.data();
   const double* __restrict btq = bond_tq_.data();
@@ -339,26 +340,31 @@ void BondedBody::gather_kick(double h) {
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     double fx = ext_fx_[i], fy = ext_fy_[i], tq = ext_tq_[i];
     for (std::int32_t e = start[i]; e < start[i + 1]; ++e) {
-      fx += sg[e] * bfx[ib[e]];
-      fy += sg[e] * bfy[ib[e]];
-      tq += btq[is[e]];
+      const std::int32_t k = slot[e], b = k >> 1;
+      const double sign = 1.0 - 2.0 * (k & 1);
+      fx += sign * bfx[b];
+      fy += sign * bfy[b];
+      tq += btq[k];
     }
     fx_[i] = fx;
     fy_[i] = fy;
     tq_[i] = tq;
-    if (h != 0.0) {
-      double vxi = vx_[i] + h * fx * inv_mx_[i];
-      double vyi = vy_[i] + h * fy * inv_my_[i];
-      double wi = w_[i] + h * tq * inv_j_[i];
-      if constexpr (kGlobalDamping) {
-        vxi -= (inv_mx_[i] > 0.0 ? ch : 0.0) * vx_[i];
-        vyi -= (inv_my_[i] > 0.0 ? ch : 0.0) * vy_[i];
-        wi -= (inv_j_[i] > 0.0 ? ch : 0.0) * w_[i];
-      }
-      vx_[i] = vxi;
-      vy_[i] = vyi;
-      w_[i] = wi;
+    if (h2 == 0.0) continue;  // forces only
+    double vxi = kicked<kGlobalDamping>(vx_[i], fx, inv_mx_[i], h2, ch2);
+    double vyi = kicked<kGlobalDamping>(vy_[i], fy, inv_my_[i], h2, ch2);
+    double wi = kicked<kGlobalDamping>(w_[i], tq, inv_j_[i], h2, ch2);
+    if (dt > 0.0) {
+      vxi = kicked<kGlobalDamping>(vxi, fx, inv_mx_[i], h1, ch1);
+      vyi = kicked<kGlobalDamping>(vyi, fy, inv_my_[i], h1, ch1);
+      wi = kicked<kGlobalDamping>(wi, tq, inv_j_[i], h1, ch1);
+      x_[i] += vxi * dt;
+      y_[i] += vyi * dt;
+      th_[i] += wi * dt;
+      turn(co_[i], si_[i], wi * dt);
     }
+    vx_[i] = vxi;
+    vy_[i] = vyi;
+    w_[i] = wi;
   }
 }
 
@@ -366,7 +372,7 @@ void BondedBody::compute_forces() {
   const int nt = threads();
   BONDED_OMP("omp parallel num_threads(nt)") {
     (this->*bond_pass_)();
-    (this->*gather_kick_)(0.0);
+    (this->*gather_kick_)(0.0, 0.0, 0.0);
   }
   (void)nt;
   forces_stale_ = false;
@@ -382,12 +388,14 @@ void BondedBody::run(long long steps) {
   const int nt = threads();
   const double dt = dt_, h = 0.5 * dt_;
   // One parallel region for all the steps: the passes are orphaned `omp for`s, each
-  // ending in the barrier the next pass needs.
+  // ending in the barrier the next pass needs. Step k's second half kick is fused with
+  // step k+1's first half kick and drift.
   BONDED_OMP("omp parallel num_threads(nt)") {
+    (this->*kick_drift_)(h, dt);
     for (long long s = 0; s < steps; ++s) {
-      (this->*kick_drift_)(h, dt);
       (this->*bond_pass_)();
-      (this->*gather_kick_)(h);
+      const bool last = s + 1 == steps;
+      (this->*gather_kick_)(h, h, last ? 0.0 : dt);
     }
   }
   (void)nt;

@@ -129,8 +129,11 @@ class BondedBody {
   void bond_pass();
   template <bool kGlobalDamping>
   void kick_drift(double h, double dt);
+  // Resultants, then the second half kick h2 and, when dt > 0, the next step's first
+  // half kick h1 and drift (fused: one pass and one barrier less per step; the
+  // arithmetic is the same as in separate passes).
   template <bool kGlobalDamping>
-  void gather_kick(double h);
+  void gather_kick(double h2, double h1, double dt);
   void select_kernels();
   int threads() const;
 
@@ -147,18 +150,17 @@ class BondedBody {
   std::vector<double> bond_eta_a_, bond_eta_b_;  // damper time constants [s]
   std::vector<double> bond_fx_, bond_fy_;        // force on i (on j: minus)
   std::vector<double> bond_tq_;                  // [2b] torque on i, [2b+1] torque on j
-  // incidence: particle p's bonds are inc_[inc_start_[p] .. inc_start_[p+1]); entry e
-  // names the bond (inc_bond_) and the torque slot (2b or 2b+1), and inc_sign_ is +1 at i
-  // and −1 at j.
-  std::vector<std::int32_t> inc_start_, inc_bond_, inc_slot_;
-  std::vector<double> inc_sign_;
+  // incidence: particle p's bonds are entries inc_start_[p] .. inc_start_[p+1] of
+  // inc_slot_, in bond order; an entry is the torque slot 2b (p is the bond's i: force
+  // +f_b) or 2b + 1 (p is j: −f_b), so one int names the bond, the end and the sign.
+  std::vector<std::int32_t> inc_start_, inc_slot_;
 
   double dt_ = 1e-8, time_ = 0.0;
   long long steps_ = 0;
   bool forces_stale_ = true;
   void (BondedBody::*bond_pass_)() = nullptr;
   void (BondedBody::*kick_drift_)(double, double) = nullptr;
-  void (BondedBody::*gather_kick_)(double) = nullptr;
+  void (BondedBody::*gather_kick_)(double, double, double) = nullptr;
 };
 
 }  // namespace bearingsim::mechanics
