@@ -15,7 +15,11 @@ bearingsim_add_library(app EXCLUDE "/main\\.cpp$"
          hdf5::hdf5 Threads::Threads)
 add_dependencies(bearingsim_app bearingsim_embedded_scene)
 target_include_directories(bearingsim_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_compile_definitions(bearingsim_app PUBLIC BEARINGSIM_DATA_DIR="${BEARINGSIM_DATA_DIR}")
+set(BEARINGSIM_PYTHON "/usr/bin/python3" CACHE FILEPATH
+    "Python with matplotlib and h5py for `bearingsim report` (BEARINGSIM_PYTHON overrides at run time)")
+target_compile_definitions(bearingsim_app PUBLIC BEARINGSIM_DATA_DIR="${BEARINGSIM_DATA_DIR}"
+  BEARINGSIM_PYTHON="${BEARINGSIM_PYTHON}"
+  BEARINGSIM_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report/bearingsim_report.py")
 
 add_executable(bearingsim main.cpp)
 target_link_libraries(bearingsim PRIVATE bearingsim::app CLI11::CLI11)

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <optional>
 
+#include "run/report.hpp"
 #include "run/run.hpp"
 #include "run/static.hpp"
 #include "run/study.hpp"
@@ -49,6 +50,15 @@ int main(int argc, char** argv) {
   run->add_option("--netlists", netlists_dir,
                   "Write one SPICE netlist per electrical sample into this folder "
                   "(interval: electrical.netlists_from/_to)");
+
+  bool with_report = false;
+  run->add_flag("--report", with_report, "Also write the figures and DIR/report.html");
+
+  CLI::App* report = cli.add_subcommand(
+      "report", "Figures (PNG, SVG) and a self-contained DIR/report.html of a run or sweep folder");
+  std::string report_dir;
+  report->add_option("dir", report_dir, "Output folder of a run or a sweep")->required();
+  report->add_flag("--quiet,-q", quiet, "Only warnings and errors");
 
   CLI::App* netlist = cli.add_subcommand(
       "netlist", "Run a scene to time T and write the bearing's network then as a SPICE netlist");
@@ -103,6 +113,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--set", overrides, "Override a scene key")->take_all();
   sweep->add_option("--electrical", electrical, "Electrical backend");
   sweep->add_flag("--quiet,-q", quiet, "No progress on stderr");
+  sweep->add_flag("--report", with_report, "Also write the figures and DIR/report.html");
 
   CLI::App* keys = cli.add_subcommand("keys", "List every scene key with its default and unit");
   bool markdown = false;
@@ -137,6 +148,7 @@ int main(int argc, char** argv) {
       std::cout << load(scene_path, overrides).effective_toml();
       return 0;
     }
+    if (*report) return app::make_report(report_dir, quiet);
     if (!electrical.empty()) overrides.push_back("electrical.backend=" + electrical);
     if (*statics) {
       const auto summary = app::run_static(load(scene_path, overrides), {out_dir, quiet});
@@ -164,7 +176,10 @@ int main(int argc, char** argv) {
       app::SweepOptions options;
       options.out_dir = out_dir;
       options.quiet = quiet;
-      return app::run_sweep(scene_path, overrides, variations, options);
+      const int code = app::run_sweep(scene_path, overrides, variations, options);
+      if (!with_report) return code;
+      const int report_code = app::make_report(out_dir, quiet);
+      return code != 0 ? code : report_code;
     }
     if (*netlist) {
       if (!(netlist_at >= 0.0)) return fail(app::exit_bad_input, "--at must be >= 0");
@@ -198,7 +213,10 @@ int main(int argc, char** argv) {
       options.quiet = quiet;
       if (!netlists_dir.empty()) options.netlists_dir = netlists_dir;
       const app::RunOutcome outcome = app::run_scene(scene, options);
+      // The report says when a run was interrupted or failed, so it is made for those too.
+      const int report_code = with_report ? app::make_report(out_dir, quiet) : 0;
       if (outcome.status == "failed") return fail(outcome.exit_code, outcome.error);
+      if (outcome.exit_code == 0 && report_code != 0) return report_code;
       if (outcome.status == "interrupted")
         std::fprintf(stderr, "bearingsim: interrupted; the output written so far is in %s\n",
                      out_dir.c_str());

@@ -23,3 +23,10 @@ bearingsim_add_test_suite(apps bearingsim::app)
 if(TARGET test_apps)
   add_dependencies(test_apps bearingsim)
 endif()
+
+# The report (Python: matplotlib, h5py) built from real runs of the CLI.
+add_test(NAME report.builds_from_runs_sweeps_and_interrupted_runs
+         COMMAND ${BEARINGSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/test_report.py
+                 $<TARGET_FILE:bearingsim> ${PROJECT_SOURCE_DIR}/apps/report/bearingsim_report.py)
+set_tests_properties(report.builds_from_runs_sweeps_and_interrupted_runs PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "BEARINGSIM_CACHE=${CMAKE_BINARY_DIR}/packing-cache")
