@@ -7,6 +7,8 @@
 #include <iostream>
 #include <optional>
 
+#include "output/json_file.hpp"
+#include "run/calibrate.hpp"
 #include "run/report.hpp"
 #include "run/run.hpp"
 #include "run/static.hpp"
@@ -78,6 +80,18 @@ int main(int argc, char** argv) {
   statics->add_option("--out", out_dir, "Output folder (summary.json)")->capture_default_str();
   statics->add_option("--set", overrides, "Override a scene key")->take_all();
   statics->add_flag("--quiet,-q", quiet, "Nothing on stderr but errors");
+
+  CLI::App* calibrate = cli.add_subcommand(
+      "calibrate",
+      "Virtual tensile test: the beams' (E_mu, r_mu) that give the ring material's E and nu");
+  int calibration_particles = 2000;
+  std::string calibration_out;
+  calibrate->add_option("scene", scene_path, "Scene file (its materials.rings and rings.seed)");
+  calibrate->add_option("--particles", calibration_particles, "Specimen particles")
+      ->capture_default_str();
+  calibrate->add_option("--out", calibration_out, "Also write the JSON to this file");
+  calibrate->add_option("--set", overrides, "Override a scene key")->take_all();
+  calibrate->add_flag("--quiet,-q", quiet, "Nothing on stderr but errors");
 
   std::vector<std::string> vary;
   CLI::App* study = cli.add_subcommand("study",
@@ -160,6 +174,14 @@ int main(int argc, char** argv) {
                      summary["solver"]["iterations"].get<long>(),
                      summary["load_distribution"]["Qmax_N"].get<double>(), out_dir.c_str());
       return summary["status"] == "complete" ? 0 : app::exit_run_failed;
+    }
+    if (*calibrate) {
+      const auto result =
+          app::run_calibration(load(scene_path, overrides), calibration_particles, quiet);
+      std::cout << result.dump(2) << "\n";
+      if (!calibration_out.empty())
+        bearingsim::output::write_json_atomically(calibration_out, result);
+      return result["converged"].get<bool>() ? 0 : app::exit_run_failed;
     }
     if (*study) {
       std::vector<app::Variation> variations;
