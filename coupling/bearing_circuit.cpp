@@ -46,8 +46,12 @@ ElectricalSample BearingCircuit::sample(std::span<const mechanics::MicroContact>
   for (double r : s.ball_resistance)
     if (std::isfinite(r)) ++s.conducting_balls;
   // No conducting ball: the rings are not connected, whatever the backend would say.
-  s.resistance = s.conducting_balls == 0 ? std::numeric_limits<double>::infinity()
-                                         : backend_->solve_dc(network_).voltage(inner_);
+  if (s.conducting_balls == 0) {
+    s.resistance = std::numeric_limits<double>::infinity();
+  } else {
+    backend_->solve_dc_into(network_, solution_);
+    s.resistance = solution_.voltage(inner_);
+  }
   return s;
 }
 

@@ -69,6 +69,7 @@ class BearingCircuit {
   electrics::Network network_;
   electrics::NodeId inner_ = 0;
   std::vector<BallSpots> spots_;
+  electrics::DcSolution solution_;  // of the last solve, its storage reused by the next
 };
 
 // One-sided amplitude spectrum of a uniformly sampled signal: mean removed, Hann window,

@@ -12,9 +12,21 @@ namespace {
 
 constexpr double open = std::numeric_limits<double>::infinity();
 
+// Eq. (9) in two parts: the numerator depends on the ball only.
+double paper_numerator(double ball_radius, double spot_angle) {
+  const double volume = 4.0 / 3.0 * std::numbers::pi * ball_radius * ball_radius * ball_radius;
+  return 2.0 * volume * (1.0 - std::cos(spot_angle));
+}
+double paper_resistance(double numerator, double inner_area, double outer_area,
+                        double conductivity) {
+  if (inner_area <= 0.0 || outer_area <= 0.0 || conductivity <= 0.0) return open;
+  return numerator / (conductivity * inner_area * outer_area);
+}
+
 class PaperLaw final : public ConductionLaw {
  public:
-  explicit PaperLaw(const ConductionParameters& p) : p_(p) {}
+  explicit PaperLaw(const ConductionParameters& p)
+      : p_(p), numerator_(paper_numerator(p.ball_radius, p.spot_angle)) {}
   std::string name() const override { return "paper"; }
   void build(electrics::Network& net, electrics::NodeId inner, int balls) override {
     elements_.clear();
@@ -28,14 +40,15 @@ class PaperLaw final : public ConductionLaw {
     r.assign(spots.size(), open);
     for (std::size_t k = 0; k < spots.size(); ++k) {
       if (spots[k].touches_both())
-        r[k] = paper_ball_resistance(spots[k].inner_total(), spots[k].outer_total(),
-                                     p_.conductivity, p_.ball_radius, p_.spot_angle);
+        r[k] = paper_resistance(numerator_, spots[k].inner_total(), spots[k].outer_total(),
+                                p_.conductivity);
       net.set_value(elements_[k], r[k]);
     }
   }
 
  private:
   ConductionParameters p_;
+  double numerator_;  // 2·Vb·(1 − cos θ): fixed, so computed once rather than per sample
   std::vector<std::size_t> elements_;
 };
 
@@ -102,9 +115,8 @@ Registry& registry() {
 
 double paper_ball_resistance(double inner_area, double outer_area, double conductivity,
                              double ball_radius, double spot_angle) {
-  if (inner_area <= 0.0 || outer_area <= 0.0 || conductivity <= 0.0) return open;
-  const double volume = 4.0 / 3.0 * std::numbers::pi * ball_radius * ball_radius * ball_radius;
-  return 2.0 * volume * (1.0 - std::cos(spot_angle)) / (conductivity * inner_area * outer_area);
+  return paper_resistance(paper_numerator(ball_radius, spot_angle), inner_area, outer_area,
+                          conductivity);
 }
 
 double holm_contact_resistance(const std::vector<double>& spot_areas, double conductivity) {

@@ -2,12 +2,19 @@
 // ball on a race particle is a sphere-like Hertz contact of area π·(3qR*/(4E*))^(2/3).
 #pragma once
 
+#include <numeric>
 #include <span>
 #include <vector>
 
 #include "mechanics/rigid_bearing.hpp"
 
 namespace bearingsim::coupling {
+
+// The real cube root at a fraction of std::cbrt's cost (every spot of every sample takes
+// one): within 1 ulp of the exact root for x in [2^-511, 2^513), where glibc's std::cbrt
+// strays up to 3 ulp; std::cbrt's own answer elsewhere (zero, negative, tiny, huge, inf,
+// NaN).
+double cube_root(double x);
 
 // 1/E* = (1 − ν1²)/E1 + (1 − ν2²)/E2.
 double reduced_modulus(const mechanics::Material& a, const mechanics::Material& b);
@@ -17,8 +24,12 @@ double hertz_spot_area(double normal_load, double effective_radius, double reduc
 // The spots of one ball on its two races.
 struct BallSpots {
   std::vector<double> inner_areas, outer_areas;  // [m²] one per loaded micro-contact
-  double inner_total() const;
-  double outer_total() const;
+  double inner_total() const {
+    return std::accumulate(inner_areas.begin(), inner_areas.end(), 0.0);
+  }
+  double outer_total() const {
+    return std::accumulate(outer_areas.begin(), outer_areas.end(), 0.0);
+  }
   bool touches_both() const { return !inner_areas.empty() && !outer_areas.empty(); }
 };
 
@@ -34,8 +45,10 @@ class SpotCalculator {
                std::vector<BallSpots>& out) const;
 
  private:
-  double ball_radius_, reduced_modulus_;
-  std::vector<double> outer_radius_, inner_radius_;
+  // Per particle, 3·R*/(4·E*): a spot's area is π·(q·coefficient)^(2/3).
+  static std::vector<double> coefficients(double ball_radius, double reduced_modulus,
+                                          std::span<const double> particle_radius);
+  std::vector<double> outer_coefficient_, inner_coefficient_;
 };
 
 }  // namespace bearingsim::coupling

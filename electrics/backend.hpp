@@ -1,8 +1,10 @@
 // Solver backends for electrics::Network and the registry that builds them by name.
 //
 // Built-in backends:
-// - "native":        modified nodal analysis on Eigen sparse matrices (SparseLU), with the
-//                    symbolic analysis cached per topology: the per-sample workhorse;
+// - "native":        modified nodal analysis on Eigen sparse matrices (an LDL^T of its own
+//                    for DC networks without voltage sources, Eigen's SparseLU otherwise),
+//                    with the symbolic analysis cached per topology and no allocation in a
+//                    repeated solve (solve_dc_into): the per-sample workhorse;
 // - "ngspice":       libngspice in-process (one simulator per process, shared);
 // - "ngspice-batch": the `ngspice -b` executable on a netlist file.
 // All of them treat floating parts with find_floating (network.hpp), so they agree on every
@@ -61,6 +63,13 @@ class Backend {
   virtual ~Backend() = default;
   virtual std::string name() const = 0;
   virtual DcSolution solve_dc(const Network& network) = 0;
+  // solve_dc into `solution`, whose storage is reused: for a caller that solves the same
+  // network again and again (once per sample), so that nothing need be allocated once the
+  // solution has its sizes and source names. The result is solve_dc's, to the last digit;
+  // on an exception `solution` is unspecified. The default assigns solve_dc's result.
+  virtual void solve_dc_into(const Network& network, DcSolution& solution) {
+    solution = solve_dc(network);
+  }
   // Sources contribute their AC phasors only; frequency_hz must be finite and > 0.
   virtual AcSolution solve_ac(const Network& network, double frequency_hz) = 0;
 };

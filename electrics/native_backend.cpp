@@ -4,17 +4,22 @@
 // current per voltage source. The sparsity pattern depends on the topology only, so it is
 // built and analysed (SparseLU::analyzePattern: column ordering, elimination tree) once per
 // topology; a solve with new values refills the matrix in place and only refactorizes.
-// (SimplicialLDLT instead of SparseLU for DC systems without voltage sources: see
-// build_pattern.)
+// (An LDL^T factorization of our own, SymmetricLdl, instead of SparseLU for DC systems
+// without voltage sources: see build_pattern.)
 // Open elements (infinite resistors, zero capacitors) and the floating-island ties keep
 // their slots in the pattern with a zero value, so a ball leaving contact changes values,
-// never the pattern.
-#include <Eigen/SparseCholesky>
+// never the pattern. The floating analysis is kept while the open/closed pattern is the
+// same (FloatingAnalysis), and every work array lives in the system: on the LDL^T path a
+// solve of a network already seen allocates nothing (solve_dc_into, with the solution of
+// the previous solve). (SparseLU's factorization has a workspace of its own.)
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "electrics/backend.hpp"
 
@@ -52,35 +57,167 @@ bool stamps_element(const Element& e, Analysis analysis) {
          (e.kind == ElementKind::capacitor && analysis == Analysis::ac);
 }
 
+// LDL^T factorization of a symmetric positive definite sparse matrix whose pattern is fixed
+// (the DC nodal matrix of a network without voltage sources). What depends on the pattern
+// only is worked out once, by analyse(): a fill-reducing ordering (AMD), the structure of L
+// and, per column, where its entries come from; factorize() and solve() then run over
+// those index arrays and allocate nothing. Left-looking: column j of L is column j of the
+// permuted matrix less the contributions of the earlier columns k with L(j, k) != 0. No
+// pivoting, as for any LDL^T of a positive definite matrix.
+template <class Scalar>
+class SymmetricLdl {
+ public:
+  using Matrix = Eigen::SparseMatrix<Scalar>;
+
+  // `full`: compressed, column-major, both triangles stored.
+  void analyse(const Matrix& full) {
+    n_ = static_cast<int>(full.rows());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> permutation;
+    Eigen::AMDOrdering<int>()(full, permutation);
+    // As in Eigen's own Cholesky factorizations: entry k is the row eliminated k-th.
+    order_.assign(permutation.indices().data(), permutation.indices().data() + n_);
+    std::vector<int> position(n_);
+    for (int k = 0; k < n_; ++k) position[order_[k]] = k;
+
+    // The permuted lower triangle, by column: (row, slot in full's value array).
+    std::vector<std::vector<std::pair<int, int>>> lower(n_);
+    for (int c = 0; c < n_; ++c)
+      for (int p = full.outerIndexPtr()[c]; p < full.outerIndexPtr()[c + 1]; ++p) {
+        const int i = position[full.innerIndexPtr()[p]], j = position[c];
+        if (i >= j) lower[j].emplace_back(i, p);
+      }
+    a_start_.assign(1, 0);
+    a_row_.clear();
+    a_slot_.clear();
+    for (auto& column : lower) {
+      std::sort(column.begin(), column.end());
+      for (auto [row, slot] : column) {
+        a_row_.push_back(row);
+        a_slot_.push_back(slot);
+      }
+      a_start_.push_back(static_cast<int>(a_row_.size()));
+    }
+
+    // Structure of L: the rows below j of column j of the matrix, and those of every column
+    // c whose first row below its diagonal is j (c's parent in the elimination tree), less j.
+    std::vector<std::vector<int>> inherited(n_);
+    l_start_.assign(1, 0);
+    l_row_.clear();
+    for (int j = 0; j < n_; ++j) {
+      std::vector<int> rows = std::move(inherited[j]);
+      for (int p = a_start_[j]; p < a_start_[j + 1]; ++p)
+        if (a_row_[p] > j) rows.push_back(a_row_[p]);
+      std::sort(rows.begin(), rows.end());
+      rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+      l_row_.insert(l_row_.end(), rows.begin(), rows.end());
+      l_start_.push_back(static_cast<int>(l_row_.size()));
+      if (rows.size() > 1)
+        inherited[rows[0]].insert(inherited[rows[0]].end(), rows.begin() + 1, rows.end());
+    }
+    l_value_.assign(l_row_.size(), Scalar(0.0));
+
+    // Rows of L: for row j, the columns k < j with an entry in it and that entry's slot.
+    r_start_.assign(n_ + 1, 0);
+    for (int row : l_row_) ++r_start_[row + 1];
+    for (int j = 0; j < n_; ++j) r_start_[j + 1] += r_start_[j];
+    r_column_.resize(l_row_.size());
+    r_slot_.resize(l_row_.size());
+    std::vector<int> next(r_start_.begin(), r_start_.end() - 1);
+    for (int k = 0; k < n_; ++k)
+      for (int p = l_start_[k]; p < l_start_[k + 1]; ++p) {
+        const int q = next[l_row_[p]]++;
+        r_column_[q] = k;
+        r_slot_[q] = p;
+      }
+    d_.assign(n_, Scalar(0.0));
+    work_.assign(n_, Scalar(0.0));
+    y_.assign(n_, Scalar(0.0));
+  }
+
+  // Factorizes `full` (the matrix given to analyse, new values). False on a zero pivot.
+  bool factorize(const Matrix& full) {
+    const Scalar* a = full.valuePtr();
+    bool regular = true;
+    for (int j = 0; j < n_; ++j) {
+      for (int p = a_start_[j]; p < a_start_[j + 1]; ++p) work_[a_row_[p]] = a[a_slot_[p]];
+      for (int q = r_start_[j]; q < r_start_[j + 1]; ++q) {
+        const int k = r_column_[q], s = r_slot_[q];
+        const Scalar f = l_value_[s] * d_[k];  // the entry of L D at (j, k)
+        work_[j] -= l_value_[s] * f;
+        for (int p = s + 1; p < l_start_[k + 1]; ++p) work_[l_row_[p]] -= l_value_[p] * f;
+      }
+      const Scalar pivot = work_[j];
+      work_[j] = Scalar(0.0);
+      d_[j] = pivot;
+      for (int p = l_start_[j]; p < l_start_[j + 1]; ++p) {
+        l_value_[p] = work_[l_row_[p]] / pivot;
+        work_[l_row_[p]] = Scalar(0.0);
+      }
+      if (pivot == Scalar(0.0)) {
+        regular = false;
+        break;
+      }
+    }
+    return regular;
+  }
+
+  // x = A^-1 b with the last factorization (b and x may be the same array).
+  void solve(const Scalar* b, Scalar* x) {
+    for (int k = 0; k < n_; ++k) y_[k] = b[order_[k]];
+    for (int j = 0; j < n_; ++j) {
+      const Scalar yj = y_[j];
+      for (int p = l_start_[j]; p < l_start_[j + 1]; ++p) y_[l_row_[p]] -= l_value_[p] * yj;
+    }
+    for (int j = 0; j < n_; ++j) y_[j] /= d_[j];
+    for (int j = n_ - 1; j >= 0; --j) {
+      Scalar yj = y_[j];
+      for (int p = l_start_[j]; p < l_start_[j + 1]; ++p) yj -= l_value_[p] * y_[l_row_[p]];
+      y_[j] = yj;
+    }
+    for (int k = 0; k < n_; ++k) x[order_[k]] = y_[k];
+  }
+
+  std::size_t factor_entries() const { return l_row_.size(); }  // below the diagonal
+
+ private:
+  int n_ = 0;
+  std::vector<int> order_;  // order_[k]: the row (of the matrix given) eliminated k-th
+  // The permuted lower triangle by column (diagonal included): rows, value slots.
+  std::vector<int> a_start_, a_row_, a_slot_;
+  // L below its (unit) diagonal by column, rows ascending; D.
+  std::vector<int> l_start_, l_row_;
+  std::vector<Scalar> l_value_, d_;
+  // L by row: per entry its column and its slot in l_value_.
+  std::vector<int> r_start_, r_column_, r_slot_;
+  std::vector<Scalar> work_;  // one dense column, all zero between calls
+  std::vector<Scalar> y_;
+};
+
 template <class Scalar>
 class NodalSystem {
  public:
   explicit NodalSystem(Analysis analysis) : analysis_(analysis) {}
 
-  Solution<Scalar> solve(const Network& network, double omega) {
-    if (!same_topology(network)) build_pattern(network);
-    const FloatingReport report = find_floating(network, analysis_);
+  // Fills `solution` (storage reused: see Backend::solve_dc_into).
+  void solve(const Network& network, double omega, Solution<Scalar>& solution) {
+    // The stamp settles it at once while the network's pattern is untouched; otherwise (a
+    // ball opened or closed, another network) the topology is compared in full.
+    const bool same_stamp = analysed_ && network.pattern_stamp() == stamp_;
+    if (!same_stamp && !same_topology(network)) build_pattern(network);
+    stamp_ = network.pattern_stamp();
+    const FloatingReport& report = floating_.analyse(network, analysis_);
     assemble(network, report, omega);
-
-    Solution<Scalar> solution;
-    const std::size_t n = network.node_count();
-    solution.node_voltages.assign(n, Scalar(0.0));
-    solution.floating = report.floating;
-    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> x;
     if (unknowns_ > 0) {
-      x = factorize_and_solve();
-      if (!x.allFinite())
+      factorize_and_solve();
+      if (!x_.allFinite())
         throw BackendError(kBackendName, "the solution is not finite: values beyond double range");
     }
-    for (NodeId node = 1; node < n; ++node) solution.node_voltages[node] = x[row(node)];
-    for (std::size_t k = 0; k < network.element_count(); ++k) {
-      const Element& e = network.element(k);
-      if (e.kind == ElementKind::voltage_source)
-        solution.source_currents.emplace(e.name, x[branch_row_[k]]);
-      else if (e.kind == ElementKind::current_source)
-        solution.source_currents.emplace(e.name, source_phasor<Scalar>(e, analysis_));
-    }
-    return solution;
+    const std::size_t n = network.node_count();
+    solution.node_voltages.resize(n);
+    solution.node_voltages[kGround] = Scalar(0.0);
+    for (NodeId node = 1; node < n; ++node) solution.node_voltages[node] = x_[row(node)];
+    solution.floating = report.floating;
+    fill_source_currents(network, solution.source_currents);
   }
 
  private:
@@ -88,37 +225,68 @@ class NodalSystem {
   struct Stamp {
     int plus_plus = -1, minus_minus = -1, plus_minus = -1, minus_plus = -1;
   };
+  // What the pattern depends on, per element.
+  struct Terminals {
+    ElementKind kind;
+    NodeId plus, minus;
+  };
 
   static Eigen::Index row(NodeId node) { return static_cast<Eigen::Index>(node) - 1; }
 
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> factorize_and_solve() {
+  void factorize_and_solve() {
     if (use_ldlt_) {
-      ldlt_.factorize(matrix_);
-      if (ldlt_.info() != Eigen::Success)
+      if (!ldl_.factorize(matrix_))
         throw BackendError(kBackendName, "the nodal matrix is not positive definite");
-      return ldlt_.solve(rhs_);
+      ldl_.solve(rhs_.data(), x_.data());
+      return;
     }
     lu_.factorize(matrix_);
     if (lu_.info() != Eigen::Success)
       throw BackendError(kBackendName,
                          "the nodal matrix is singular (" + lu_.lastErrorMessage() + ")");
-    return lu_.solve(rhs_);
+    x_ = lu_.solve(rhs_);
   }
 
-  // Topology signature: node count, then kind and terminals of every element. Compared in
-  // full rather than hashed, so that a collision can never reuse a wrong pattern.
-  bool same_topology(const Network& network) {
-    signature_scratch_.clear();
-    signature_scratch_.push_back(network.node_count());
-    for (const Element& e : network.elements()) {
-      signature_scratch_.push_back(static_cast<std::size_t>(e.kind));
-      signature_scratch_.push_back(e.plus);
-      signature_scratch_.push_back(e.minus);
+  // Topology: node count, then kind and terminals of every element. Compared in full
+  // rather than hashed, so that a collision can never reuse a wrong pattern.
+  bool same_topology(const Network& network) const {
+    if (!analysed_ || network.node_count() != node_count_ ||
+        network.element_count() != topology_.size())
+      return false;
+    const std::span<const Element> elements = network.elements();
+    for (std::size_t k = 0; k < elements.size(); ++k) {
+      const Element& e = elements[k];
+      const Terminals& t = topology_[k];
+      if (e.kind != t.kind || e.plus != t.plus || e.minus != t.minus) return false;
     }
-    return analysed_ && signature_scratch_ == signature_;
+    return true;
+  }
+
+  // Each source's current, into the solution's map. A map that already holds exactly the
+  // network's source names (the solution of the previous solve) has its values replaced in
+  // place; any other is rebuilt.
+  void fill_source_currents(const Network& network,
+                            std::map<std::string, Scalar, std::less<>>& currents) const {
+    const std::span<const Element> elements = network.elements();
+    auto current = [&](std::size_t k) {
+      return elements[k].kind == ElementKind::voltage_source
+                 ? x_[branch_row_[k]]
+                 : source_phasor<Scalar>(elements[k], analysis_);
+    };
+    if (currents.size() == sources_by_name_.size()) {
+      auto entry = currents.begin();
+      for (std::size_t k : sources_by_name_) {
+        if (entry->first != elements[k].name) break;
+        entry++->second = current(k);
+      }
+      if (entry == currents.end()) return;
+    }
+    currents.clear();
+    for (std::size_t k : sources_by_name_) currents.emplace(elements[k].name, current(k));
   }
 
   void build_pattern(const Network& network) {
+    analysed_ = false;
     const std::size_t n = network.node_count();
     std::size_t branches = 0;
     branch_row_.assign(network.element_count(), -1);
@@ -189,6 +357,7 @@ class NodalSystem {
       }
     }
     rhs_.resize(unknowns_);
+    x_.setZero(unknowns_);
     // Without voltage sources a DC nodal matrix is a grounded conductance Laplacian (the
     // floating ties ground every island): symmetric positive definite, for which an LDL^T
     // factorization is stable without pivoting and several times cheaper than SparseLU,
@@ -197,11 +366,22 @@ class NodalSystem {
     use_ldlt_ = std::is_same_v<Scalar, double> && unknowns_ == static_cast<Eigen::Index>(n - 1);
     if (unknowns_ > 0) {
       if (use_ldlt_)
-        ldlt_.analyzePattern(matrix_);
+        ldl_.analyse(matrix_);
       else
         lu_.analyzePattern(matrix_);
     }
-    signature_ = signature_scratch_;
+    // The sources in name order: the order of a solution's map of source currents.
+    sources_by_name_.clear();
+    const std::span<const Element> elements = network.elements();
+    for (std::size_t k = 0; k < elements.size(); ++k)
+      if (elements[k].kind == ElementKind::voltage_source ||
+          elements[k].kind == ElementKind::current_source)
+        sources_by_name_.push_back(k);
+    std::sort(sources_by_name_.begin(), sources_by_name_.end(),
+              [&](std::size_t a, std::size_t b) { return elements[a].name < elements[b].name; });
+    node_count_ = n;
+    topology_.clear();
+    for (const Element& e : elements) topology_.push_back({e.kind, e.plus, e.minus});
     analysed_ = true;
   }
 
@@ -212,8 +392,9 @@ class NodalSystem {
     auto add_at = [&](int slot, Scalar v) {
       if (slot >= 0) values[slot] += v;
     };
-    for (std::size_t k = 0; k < network.element_count(); ++k) {
-      const Element& e = network.element(k);
+    const std::span<const Element> elements = network.elements();
+    for (std::size_t k = 0; k < elements.size(); ++k) {
+      const Element& e = elements[k];
       const Stamp& s = stamps_[k];
       switch (e.kind) {
         case ElementKind::resistor:
@@ -248,29 +429,41 @@ class NodalSystem {
 
   Analysis analysis_;
   bool analysed_ = false;
-  std::vector<std::size_t> signature_;
-  std::vector<std::size_t> signature_scratch_;
+  std::uint64_t stamp_ = 0;  // Network::pattern_stamp of the network last solved
+  std::size_t node_count_ = 0;
+  std::vector<Terminals> topology_;  // per element
+  FloatingAnalysis floating_;
   Eigen::Index unknowns_ = 0;
   Eigen::SparseMatrix<Scalar> matrix_;  // column-major, compressed: what SparseLU wants
   bool use_ldlt_ = false;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<Scalar>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+  SymmetricLdl<Scalar> ldl_;
   Eigen::SparseLU<Eigen::SparseMatrix<Scalar>, Eigen::COLAMDOrdering<int>> lu_;
-  std::vector<Stamp> stamps_;             // per element
-  std::vector<int> diagonal_;             // per node (unused for ground)
-  std::vector<Eigen::Index> branch_row_;  // per element: row of a voltage source's current
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> rhs_;
+  std::vector<Stamp> stamps_;                 // per element
+  std::vector<int> diagonal_;                 // per node (unused for ground)
+  std::vector<Eigen::Index> branch_row_;      // per element: row of a voltage source's current
+  std::vector<std::size_t> sources_by_name_;  // element indices of the sources, by name
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> rhs_, x_;
 };
 
 class NativeBackend final : public Backend {
  public:
   std::string name() const override { return kBackendName; }
 
-  DcSolution solve_dc(const Network& network) override { return dc_.solve(network, 0.0); }
+  DcSolution solve_dc(const Network& network) override {
+    DcSolution solution;
+    dc_.solve(network, 0.0, solution);
+    return solution;
+  }
+
+  void solve_dc_into(const Network& network, DcSolution& solution) override {
+    dc_.solve(network, 0.0, solution);
+  }
 
   AcSolution solve_ac(const Network& network, double frequency_hz) override {
     if (!std::isfinite(frequency_hz) || frequency_hz <= 0.0)
       throw std::invalid_argument("electrics: an AC solve needs a finite frequency > 0 Hz");
-    AcSolution solution{ac_.solve(network, 2.0 * std::numbers::pi * frequency_hz)};
+    AcSolution solution;
+    ac_.solve(network, 2.0 * std::numbers::pi * frequency_hz, solution);
     solution.frequency_hz = frequency_hz;
     return solution;
   }

@@ -1,5 +1,6 @@
 #include "electrics/network.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -106,13 +107,34 @@ const char* to_string(ElementKind kind) {
   return "element";
 }
 
-bool Element::is_open() const {
-  return (kind == ElementKind::resistor && std::isinf(value)) ||
-         (kind == ElementKind::capacitor && value == 0.0);
-}
-
 Network::Network() {
   add_node("0");
+}
+
+Network::Network(Network&& other) noexcept
+    : node_names_(std::move(other.node_names_)),
+      node_ids_(std::move(other.node_ids_)),
+      elements_(std::move(other.elements_)),
+      element_ids_(std::move(other.element_ids_)),
+      pattern_stamp_(other.pattern_stamp_) {
+  other.new_pattern_stamp();
+}
+
+Network& Network::operator=(Network&& other) noexcept {
+  if (this != &other) {
+    node_names_ = std::move(other.node_names_);
+    node_ids_ = std::move(other.node_ids_);
+    elements_ = std::move(other.elements_);
+    element_ids_ = std::move(other.element_ids_);
+    pattern_stamp_ = other.pattern_stamp_;
+    other.new_pattern_stamp();
+  }
+  return *this;
+}
+
+void Network::new_pattern_stamp() {
+  static std::atomic<std::uint64_t> last{0};
+  pattern_stamp_ = last.fetch_add(1, std::memory_order_relaxed) + 1;
 }
 
 NodeId Network::add_node(const std::string& name) {
@@ -121,6 +143,7 @@ NodeId Network::add_node(const std::string& name) {
     throw std::invalid_argument("electrics: node '" + name + "' already exists");
   node_ids_.emplace(name, node_names_.size());
   node_names_.push_back(name);
+  new_pattern_stamp();
   return node_names_.size() - 1;
 }
 
@@ -177,6 +200,7 @@ std::size_t Network::add_element(Element e) {
   }
   element_ids_.emplace(e.name, elements_.size());
   elements_.push_back(std::move(e));
+  new_pattern_stamp();
   return elements_.size() - 1;
 }
 
@@ -240,11 +264,13 @@ const Element& Network::element(std::size_t index) const {
   return elements_[index];
 }
 
-void Network::set_value(std::size_t index, double value) {
+void Network::set_value_checked(std::size_t index, double value) {
   element(index);  // bounds check
   Element& e = elements_[index];
   check_value(e, value);
+  const bool was_open = e.is_open();
   e.value = value;
+  if (e.is_open() != was_open) new_pattern_stamp();
 }
 
 void Network::set_ac(std::size_t index, double magnitude, double phase_deg) {
@@ -270,52 +296,98 @@ bool Network::has_element(std::string_view name) const {
 }
 
 FloatingReport find_floating(const Network& network, Analysis analysis) {
-  const std::size_t n = network.node_count();
-  DisjointSets sets(n);
-  for (const Element& e : network.elements())
-    if (conducts(e, analysis)) sets.join(e.plus, e.minus);
+  FloatingAnalysis analysis_of_network;
+  return analysis_of_network.analyse(network, analysis);
+}
 
-  FloatingReport report;
-  report.component.resize(n);
-  report.floating.resize(n);
-  for (NodeId node = 0; node < n; ++node) {
-    report.component[node] = sets.find(node);
-    report.floating[node] = report.component[node] != report.component[kGround];
-    // Roots are lowest nodes (see DisjointSets::join): one tie per island, at its root.
-    if (report.floating[node] && report.component[node] == node) report.ties.push_back(node);
+const FloatingReport& FloatingAnalysis::analyse(const Network& network, Analysis analysis) {
+  const bool same_stamp = valid_ && analysis == analysis_ && network.pattern_stamp() == stamp_;
+  if (!same_stamp && !same_pattern(network, analysis)) {
+    valid_ = false;  // until the components are found: a throw below leaves no stale key
+    pattern_.clear();
+    for (const Element& e : network.elements())
+      pattern_.push_back({e.kind, conducts(e, analysis), e.plus, e.minus});
+    analysis_ = analysis;
+    node_count_ = network.node_count();
+    find_components(network, analysis);
+    valid_ = true;
   }
-  if (!report.any_floating()) return report;
+  stamp_ = network.pattern_stamp();
+  if (report_.any_floating()) check_injection(network, analysis);
+  return report_;
+}
 
+bool FloatingAnalysis::same_pattern(const Network& network, Analysis analysis) const {
+  if (!valid_ || analysis != analysis_ || network.node_count() != node_count_ ||
+      network.element_count() != pattern_.size())
+    return false;
+  const std::span<const Element> elements = network.elements();
+  for (std::size_t k = 0; k < elements.size(); ++k) {
+    const Element& e = elements[k];
+    if (pattern_[k] != ElementPattern{e.kind, conducts(e, analysis), e.plus, e.minus}) return false;
+  }
+  return true;
+}
+
+void FloatingAnalysis::find_components(const Network& network, Analysis analysis) {
+  // Union-find over node ids; components of the "conducting" graph. The smaller root wins,
+  // so that every component is labelled by its lowest node, which is also the reference
+  // node of a floating island.
+  const std::size_t n = network.node_count();
+  parent_.resize(n);
+  std::iota(parent_.begin(), parent_.end(), NodeId{0});
+  auto find = [&](NodeId x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  };
+  for (const Element& e : network.elements()) {
+    if (!conducts(e, analysis)) continue;
+    const NodeId a = find(e.plus), b = find(e.minus);
+    if (a < b) parent_[b] = a;
+    if (b < a) parent_[a] = b;
+  }
+  report_.component.resize(n);
+  report_.floating.resize(n);
+  report_.ties.clear();
+  for (NodeId node = 0; node < n; ++node) {
+    report_.component[node] = find(node);
+    report_.floating[node] = report_.component[node] != report_.component[kGround];
+    // Roots are lowest nodes: one tie per island, at its root.
+    if (report_.floating[node] && report_.component[node] == node) report_.ties.push_back(node);
+  }
+}
+
+void FloatingAnalysis::check_injection(const Network& network, Analysis analysis) {
   // The ties are only harmless if they carry no current, i.e. if no net current enters an
   // island. Sum, per island, what the current sources deliver into it.
-  std::vector<std::complex<double>> injected(n);
-  std::vector<double> scale(n, 0.0);
-  std::vector<const Element*> culprit(n, nullptr);
+  const std::size_t n = network.node_count();
+  injected_.assign(n, 0.0);
+  scale_.assign(n, 0.0);
+  culprit_.assign(n, nullptr);
   for (const Element& e : network.elements()) {
     if (e.kind != ElementKind::current_source) continue;
     const std::complex<double> amps =
         analysis == Analysis::dc
             ? std::complex<double>(e.value)
             : std::polar(e.ac_magnitude, e.ac_phase_deg * std::numbers::pi / 180.0);
-    const std::size_t into = report.component[e.minus];
-    const std::size_t out_of = report.component[e.plus];
+    const std::size_t into = report_.component[e.minus];
+    const std::size_t out_of = report_.component[e.plus];
     if (into == out_of) continue;
     for (auto [comp, sign] : {std::pair{into, 1.0}, std::pair{out_of, -1.0}}) {
-      injected[comp] += sign * amps;
-      scale[comp] += std::abs(amps);
-      if (amps != 0.0) culprit[comp] = &e;
+      injected_[comp] += sign * amps;
+      scale_[comp] += std::abs(amps);
+      if (amps != 0.0) culprit_[comp] = &e;
     }
   }
-  for (NodeId root : report.ties) {
+  for (NodeId root : report_.ties) {
     // Relative tolerance: +1 A and -1 A from two sources cancel, so may 0.1 + 0.2 - 0.3.
-    if (std::abs(injected[root]) <= 1e-12 * scale[root]) continue;
-    throw std::domain_error("electrics: " + describe(*culprit[root]) +
+    if (std::abs(injected_[root]) <= 1e-12 * scale_[root]) continue;
+    throw std::domain_error("electrics: " + describe(*culprit_[root]) +
                             " drives a net current into node '" + network.node_name(root) +
                             "' and its island, which have no " +
                             (analysis == Analysis::dc ? "DC " : "AC ") +
                             "path to ground: their voltage would be infinite");
   }
-  return report;
 }
 
 Network with_floating_ties(const Network& network, const FloatingReport& report) {

@@ -6,7 +6,10 @@
 // change every sample, and the solvers cache work that depends on the pattern only.
 #pragma once
 
+#include <cmath>
+#include <complex>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
@@ -45,12 +48,20 @@ struct Element {
 
   // An element that carries no current whatever the voltages: an open resistor or a zero
   // capacitor. Kept in the network (its pattern does not change) but conducts nothing.
-  bool is_open() const;
+  bool is_open() const {
+    return (kind == ElementKind::resistor && std::isinf(value)) ||
+           (kind == ElementKind::capacitor && value == 0.0);
+  }
 };
 
 class Network {
  public:
   Network();  // just the ground node "0"
+  Network(const Network&) = default;
+  Network& operator=(const Network&) = default;
+  // The moved-from network is left with a stamp of its own (see pattern_stamp).
+  Network(Network&& other) noexcept;
+  Network& operator=(Network&& other) noexcept;
 
   // Nodes. Names are free text (the netlist writer makes SPICE-safe names from them).
   NodeId add_node(const std::string& name);     // throws if the name exists
@@ -88,7 +99,18 @@ class Network {
                                  std::string comment = {});
 
   // Values change in place; the topology never does. Validated like the add_* functions.
-  void set_value(std::size_t element, double value);
+  // (Inline: the bearing sets every ball's value at every sample. A value that plainly
+  // passes its element's rule is stored here; anything else takes the full check.)
+  void set_value(std::size_t element, double value) {
+    if (element < elements_.size() && plainly_valid(elements_[element].kind, value)) {
+      Element& e = elements_[element];
+      const bool was_open = e.is_open();
+      e.value = value;
+      if (e.is_open() != was_open) new_pattern_stamp();
+    } else {
+      set_value_checked(element, value);
+    }
+  }
   void set_ac(std::size_t element, double magnitude, double phase_deg);  // sources only
 
   std::size_t element_count() const { return elements_.size(); }
@@ -97,7 +119,33 @@ class Network {
   std::size_t element_index(std::string_view name) const;  // throws std::out_of_range
   bool has_element(std::string_view name) const;
 
+  // What a solver's cached analysis depends on, as one number: it changes whenever the
+  // pattern may have, i.e. a node or an element is added or an element opens or closes
+  // (a resistor's value to or from +infinity, a capacitor's to or from 0), and each new
+  // stamp is one no network of the process has had before. So two equal stamps, of this
+  // network at two times or of a network and its copy, mean the same nodes, the same
+  // elements' kinds and terminals, and the same open elements; different stamps mean
+  // nothing (compare in full then).
+  std::uint64_t pattern_stamp() const { return pattern_stamp_; }
+
  private:
+  // A subset of the rules of check_value (network.cpp), cheap to test: a resistance of at
+  // least 1e-307 ohm (its conductance, at most 1e307 S, cannot overflow) or +infinity, a
+  // finite capacitance >= 0, a finite source value.
+  static bool plainly_valid(ElementKind kind, double value) {
+    switch (kind) {
+      case ElementKind::resistor:
+        return value >= 1e-307;  // false for NaN
+      case ElementKind::capacitor:
+        return std::isfinite(value) && value >= 0.0;
+      case ElementKind::current_source:
+      case ElementKind::voltage_source:
+        return std::isfinite(value);
+    }
+    return false;
+  }
+  void set_value_checked(std::size_t element, double value);
+  void new_pattern_stamp();
   std::size_t add_element(Element element);
   void check_node(NodeId id, const std::string& element_name) const;
 
@@ -105,6 +153,7 @@ class Network {
   std::unordered_map<std::string, NodeId> node_ids_;
   std::vector<Element> elements_;
   std::unordered_map<std::string, std::size_t> element_ids_;
+  std::uint64_t pattern_stamp_ = 0;
 };
 
 // --- floating parts -------------------------------------------------------------------
@@ -132,6 +181,40 @@ inline constexpr double kFloatingTieOhms = 1.0;
 
 // Throws std::domain_error when a current source drives a net current into an island.
 FloatingReport find_floating(const Network& network, Analysis analysis);
+
+// find_floating for a caller that asks again and again (a solver, once per sample): the same
+// report and the same exceptions, but the analysis is kept while the network's conducting
+// pattern is unchanged (node count, every element's kind and terminals, and which elements
+// conduct: the pattern changes when a resistor goes to or from +infinity), and its work
+// arrays are kept too, so that a repeated call allocates nothing. What depends on values
+// alone, the check of the current driven into floating islands, is made at every call.
+class FloatingAnalysis {
+ public:
+  // The report stays valid until the next call; throws as find_floating does.
+  const FloatingReport& analyse(const Network& network, Analysis analysis);
+
+ private:
+  struct ElementPattern {
+    ElementKind kind;
+    bool conducts;
+    NodeId plus, minus;
+    bool operator==(const ElementPattern&) const = default;
+  };
+  bool same_pattern(const Network& network, Analysis analysis) const;
+  void find_components(const Network& network, Analysis analysis);
+  void check_injection(const Network& network, Analysis analysis);
+
+  bool valid_ = false;
+  Analysis analysis_ = Analysis::dc;
+  std::uint64_t stamp_ = 0;  // Network::pattern_stamp of the network analysed
+  std::size_t node_count_ = 0;
+  std::vector<ElementPattern> pattern_;
+  FloatingReport report_;
+  std::vector<NodeId> parent_;  // union-find
+  std::vector<std::complex<double>> injected_;
+  std::vector<double> scale_;
+  std::vector<const Element*> culprit_;
+};
 
 // The network with one tie resistor (kFloatingTieOhms, to ground) appended per floating
 // island: a copy that any solver, ngspice included, solves without a singular matrix.
