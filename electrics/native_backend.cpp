@@ -330,11 +330,11 @@ class NodalSystem {
     };
     diagonal_.assign(n, -1);
     for (NodeId node = 1; node < n; ++node) diagonal_[node] = slot(row(node), row(node));
-    stamps_.assign(network.element_count(), Stamp{});
+    std::vector<Stamp> stamps(network.element_count());
     for (std::size_t k = 0; k < network.element_count(); ++k) {
       const Element& e = network.element(k);
       if (!stamps_element(e, analysis_)) continue;
-      Stamp& s = stamps_[k];
+      Stamp& s = stamps[k];
       const bool plus = e.plus != kGround, minus = e.minus != kGround;
       if (e.kind == ElementKind::voltage_source) {
         const Eigen::Index b = branch_row_[k];
@@ -356,6 +356,7 @@ class NodalSystem {
         }
       }
     }
+    build_gather(network, stamps);
     rhs_.resize(unknowns_);
     x_.setZero(unknowns_);
     // Without voltage sources a DC nodal matrix is a grounded conductance Laplacian (the
@@ -385,46 +386,74 @@ class NodalSystem {
     analysed_ = true;
   }
 
-  void assemble(const Network& network, const FloatingReport& report, double omega) {
-    Scalar* values = matrix_.valuePtr();
-    std::fill(values, values + matrix_.nonZeros(), Scalar(0.0));
-    rhs_.setZero();
-    auto add_at = [&](int slot, Scalar v) {
-      if (slot >= 0) values[slot] += v;
-    };
+  // The stamps turned around: per matrix entry, the elements that add to it (with the sign
+  // they add with), in element order, so that assemble() sums each entry in a register, in
+  // the order in which stamping element after element would add to it.
+  void build_gather(const Network& network, const std::vector<Stamp>& stamps) {
     const std::span<const Element> elements = network.elements();
+    admittances_.clear();
+    voltage_sources_.clear();
+    current_sources_.clear();
     for (std::size_t k = 0; k < elements.size(); ++k) {
-      const Element& e = elements[k];
-      const Stamp& s = stamps_[k];
-      switch (e.kind) {
-        case ElementKind::resistor:
-        case ElementKind::capacitor: {
-          if (!stamps_element(e, analysis_)) break;
-          const Scalar y = admittance<Scalar>(e, omega);
-          add_at(s.plus_plus, y);
-          add_at(s.minus_minus, y);
-          add_at(s.plus_minus, -y);
-          add_at(s.minus_plus, -y);
-          break;
-        }
-        case ElementKind::voltage_source:
-          // KCL rows: the branch current leaves `plus`, enters `minus`;
-          // branch row: v(plus) - v(minus) = value.
-          add_at(s.plus_plus, Scalar(1.0));
-          add_at(s.plus_minus, Scalar(1.0));
-          add_at(s.minus_minus, Scalar(-1.0));
-          add_at(s.minus_plus, Scalar(-1.0));
-          rhs_[branch_row_[k]] = source_phasor<Scalar>(e, analysis_);
-          break;
-        case ElementKind::current_source: {
-          const Scalar amps = source_phasor<Scalar>(e, analysis_);
-          if (e.plus != kGround) rhs_[row(e.plus)] -= amps;
-          if (e.minus != kGround) rhs_[row(e.minus)] += amps;
-          break;
-        }
+      const ElementKind kind = elements[k].kind;
+      if (kind == ElementKind::voltage_source) voltage_sources_.push_back(k);
+      if (kind == ElementKind::current_source) current_sources_.push_back(k);
+      if (kind != ElementKind::voltage_source && stamps_element(elements[k], analysis_))
+        admittances_.push_back(k);
+    }
+    // Each element's entries, as stamping adds them: +y on the two diagonals and -y off
+    // them for an admittance; for a voltage source, +1 in the plus row and column of its
+    // branch, -1 in the minus ones.
+    auto for_each_entry = [&](auto add) {
+      for (std::size_t k = 0; k < elements.size(); ++k) {
+        if (!stamps_element(elements[k], analysis_)) continue;
+        const Stamp& s = stamps[k];
+        const bool source = elements[k].kind == ElementKind::voltage_source;
+        const int slots[4] = {s.plus_plus, s.minus_minus, s.plus_minus, s.minus_plus};
+        const double admittance_signs[4] = {1.0, 1.0, -1.0, -1.0};
+        const double source_signs[4] = {1.0, -1.0, 1.0, -1.0};
+        for (int i = 0; i < 4; ++i)
+          if (slots[i] >= 0) add(slots[i], k, source ? source_signs[i] : admittance_signs[i]);
       }
+    };
+    const std::size_t entries = static_cast<std::size_t>(matrix_.nonZeros());
+    gather_start_.assign(entries + 1, 0);
+    for_each_entry([&](int slot, std::size_t, double) { ++gather_start_[slot + 1]; });
+    for (std::size_t e = 0; e < entries; ++e) gather_start_[e + 1] += gather_start_[e];
+    gather_element_.resize(gather_start_[entries]);
+    gather_sign_.resize(gather_start_[entries]);
+    std::vector<int> next(gather_start_.begin(), gather_start_.end() - 1);
+    for_each_entry([&](int slot, std::size_t k, double sign) {
+      gather_element_[next[slot]] = k;
+      gather_sign_[next[slot]++] = sign;
+    });
+    y_.assign(elements.size(), Scalar(0.0));
+  }
+
+  void assemble(const Network& network, const FloatingReport& report, double omega) {
+    const std::span<const Element> elements = network.elements();
+    for (std::size_t k : admittances_) y_[k] = admittance<Scalar>(elements[k], omega);
+    for (std::size_t k : voltage_sources_) y_[k] = Scalar(1.0);
+    Scalar* values = matrix_.valuePtr();
+    const std::size_t entries = gather_start_.size() - 1;
+    for (std::size_t entry = 0; entry < entries; ++entry) {
+      Scalar sum(0.0);
+      for (int c = gather_start_[entry]; c < gather_start_[entry + 1]; ++c)
+        sum += gather_sign_[c] * y_[gather_element_[c]];
+      values[entry] = sum;
     }
     for (NodeId root : report.ties) values[diagonal_[root]] += Scalar(1.0 / kFloatingTieOhms);
+    rhs_.setZero();
+    // KCL rows: a voltage source's branch current leaves `plus`, enters `minus`; its branch
+    // row: v(plus) - v(minus) = value. A current source draws its value out of `plus`.
+    for (std::size_t k : voltage_sources_)
+      rhs_[branch_row_[k]] = source_phasor<Scalar>(elements[k], analysis_);
+    for (std::size_t k : current_sources_) {
+      const Element& e = elements[k];
+      const Scalar amps = source_phasor<Scalar>(e, analysis_);
+      if (e.plus != kGround) rhs_[row(e.plus)] -= amps;
+      if (e.minus != kGround) rhs_[row(e.minus)] += amps;
+    }
   }
 
   Analysis analysis_;
@@ -438,7 +467,12 @@ class NodalSystem {
   bool use_ldlt_ = false;
   SymmetricLdl<Scalar> ldl_;
   Eigen::SparseLU<Eigen::SparseMatrix<Scalar>, Eigen::COLAMDOrdering<int>> lu_;
-  std::vector<Stamp> stamps_;                 // per element
+  // Per matrix entry (gather_start_), the elements adding to it and their signs.
+  std::vector<int> gather_start_;
+  std::vector<std::size_t> gather_element_;
+  std::vector<double> gather_sign_;
+  std::vector<std::size_t> admittances_, voltage_sources_, current_sources_;  // element order
+  std::vector<Scalar> y_;                     // per element: admittance (1 for a voltage source)
   std::vector<int> diagonal_;                 // per node (unused for ground)
   std::vector<Eigen::Index> branch_row_;      // per element: row of a voltage source's current
   std::vector<std::size_t> sources_by_name_;  // element indices of the sources, by name
