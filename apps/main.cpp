@@ -20,11 +20,6 @@ namespace app = bearingsim::app;
 
 namespace {
 
-app::Scene load(const std::string& path, const std::vector<std::string>& overrides) {
-  if (path.empty()) return app::Scene::embedded_default(overrides);
-  return app::Scene::from_file(path, overrides);
-}
-
 int fail(int code, const std::string& message) {
   std::fprintf(stderr, "bearingsim: error: %s\n", message.c_str());
   return code;
@@ -159,13 +154,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*show) {
-      std::cout << load(scene_path, overrides).effective_toml();
+      std::cout << app::Scene::load(scene_path, overrides).effective_toml();
       return 0;
     }
     if (*report) return app::make_report(report_dir, quiet);
     if (!electrical.empty()) overrides.push_back("electrical.backend=" + electrical);
     if (*statics) {
-      const auto summary = app::run_static(load(scene_path, overrides), {out_dir, quiet});
+      const auto summary =
+          app::run_static(app::Scene::load(scene_path, overrides), {out_dir, quiet});
       if (!quiet)
         std::fprintf(stderr,
                      "bearingsim: static equilibrium in %.3g ms (%ld iterations); Qmax = %.6g N; "
@@ -176,8 +172,8 @@ int main(int argc, char** argv) {
       return summary["status"] == "complete" ? 0 : app::exit_run_failed;
     }
     if (*calibrate) {
-      const auto result =
-          app::run_calibration(load(scene_path, overrides), calibration_particles, quiet);
+      const auto result = app::run_calibration(app::Scene::load(scene_path, overrides),
+                                               calibration_particles, quiet);
       std::cout << result.dump(2) << "\n";
       if (!calibration_out.empty())
         bearingsim::output::write_json_atomically(calibration_out, result);
@@ -206,7 +202,7 @@ int main(int argc, char** argv) {
     if (*netlist) {
       if (!(netlist_at >= 0.0)) return fail(app::exit_bad_input, "--at must be >= 0");
       overrides.push_back("time.duration=" + std::to_string(std::max(netlist_at, 1e-12)));
-      const app::Scene scene = load(scene_path, overrides);
+      const app::Scene scene = app::Scene::load(scene_path, overrides);
       // The run's own output is a by-product here: it goes to a scratch folder.
       const auto scratch = std::filesystem::temp_directory_path() /
                            ("bearingsim_netlist_" + std::to_string(getpid()));
@@ -229,7 +225,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*run) {
-      const app::Scene scene = load(scene_path, overrides);
+      const app::Scene scene = app::Scene::load(scene_path, overrides);
       app::RunOptions options;
       options.out_dir = out_dir;
       options.quiet = quiet;

@@ -61,7 +61,7 @@ int run_study(const std::string& scene_path, const std::vector<std::string>& ove
   auto scene_for = [&](const std::vector<std::string>& extra) {
     std::vector<std::string> all = overrides;
     all.insert(all.end(), extra.begin(), extra.end());
-    return scene_path.empty() ? Scene::embedded_default(all) : Scene::from_file(scene_path, all);
+    return Scene::load(scene_path, all);
   };
   auto settings = [](const Combination& c) {
     std::vector<std::string> out;
@@ -176,8 +176,8 @@ int run_study(const std::string& scene_path, const std::vector<std::string>& ove
     md << " " << c << " |";
   }
   csv << "\n";
-  md << "\n|" << std::string("---|").substr(0);
-  for (std::size_t i = 1; i < keys.size() + 2 + columns.size(); ++i) md << "---|";
+  md << "\n|";
+  for (std::size_t i = 0; i < keys.size() + 2 + columns.size(); ++i) md << "---|";
   md << "\n";
   for (const auto& row : rows) {
     md << "|";

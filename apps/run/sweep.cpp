@@ -79,7 +79,7 @@ int run_sweep(const std::string& scene_path, const std::vector<std::string>& ove
   auto scene_for = [&](const auto& combo) {
     std::vector<std::string> all = overrides;
     for (const auto& [k, v] : combo) all.push_back(k + "=" + v);
-    return scene_path.empty() ? Scene::embedded_default(all) : Scene::from_file(scene_path, all);
+    return Scene::load(scene_path, all);
   };
   // Check every scene first: a typo in the last value must not cost the first runs.
   for (const auto& combo : combos) {

@@ -354,6 +354,10 @@ Scene Scene::embedded_default(const std::vector<std::string>& overrides) {
   return from_text(kEmbeddedDefaultScene, "<embedded default scene>", overrides);
 }
 
+Scene Scene::load(const std::string& path, const std::vector<std::string>& overrides) {
+  return path.empty() ? embedded_default(overrides) : from_file(path, overrides);
+}
+
 const KeySpec& Scene::spec(const std::string& key) const {
   auto it = key_index().find(key);
   if (it == key_index().end()) throw std::logic_error("scene key not declared: " + key);

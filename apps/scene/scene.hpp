@@ -44,6 +44,8 @@ class Scene {
   static Scene from_file(const std::filesystem::path& path,
                          const std::vector<std::string>& overrides = {});
   static Scene embedded_default(const std::vector<std::string>& overrides = {});
+  // The CLI's SCENE argument: a file, or the embedded default when the path is empty.
+  static Scene load(const std::string& path, const std::vector<std::string>& overrides = {});
 
   double number(const std::string& key) const;
   long long integer(const std::string& key) const;
