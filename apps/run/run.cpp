@@ -23,6 +23,7 @@
 #include "output/json_file.hpp"
 #include "run/ball_table.hpp"
 #include "run/progress.hpp"
+#include "run/running_stats.hpp"
 #include "run/setup.hpp"
 
 namespace bearingsim::app {
@@ -474,23 +475,16 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
     // Qmax over the output frames once the load (and speed) ramps are done: what a study
     // compares, since an instant's Qmax moves as balls roll over particles.
     const double from = plan.electrical.statistics_from;
-    double sum = 0.0, sum2 = 0.0, lo = 1e300, hi = 0.0;
-    int n = 0;
-    for (std::size_t i = 0; i < cage_times.size(); ++i) {
-      if (cage_times[i] < from - 0.5 * plan.dt) continue;
-      sum += frame_qmax[i];
-      sum2 += frame_qmax[i] * frame_qmax[i];
-      lo = std::min(lo, frame_qmax[i]);
-      hi = std::max(hi, frame_qmax[i]);
-      ++n;
-    }
-    if (n > 0) {
-      const double mean = sum / n;
-      summary["load_statistics"] = {
-          {"from_s", from},      {"frames", n},
-          {"Qmax_mean_N", mean}, {"Qmax_std_N", std::sqrt(std::max(0.0, sum2 / n - mean * mean))},
-          {"Qmax_min_N", lo},    {"Qmax_max_N", hi}};
-    }
+    RunningStats qmax;
+    for (std::size_t i = 0; i < cage_times.size(); ++i)
+      if (cage_times[i] >= from - 0.5 * plan.dt) qmax.add(frame_qmax[i]);
+    if (qmax.count > 0)
+      summary["load_statistics"] = {{"from_s", from},
+                                    {"frames", qmax.count},
+                                    {"Qmax_mean_N", qmax.mean()},
+                                    {"Qmax_std_N", qmax.std_dev()},
+                                    {"Qmax_min_N", qmax.min},
+                                    {"Qmax_max_N", qmax.max}};
   }
   if (!plan.output.skipped_snapshots.empty())
     summary["skipped_snapshots_s"] = plan.output.skipped_snapshots;
@@ -540,43 +534,33 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   if (circuit) {
     const auto& el = plan.electrical;
     std::vector<double> window;  // finite and open samples of the statistics window
-    double sum = 0.0, sum2 = 0.0, rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
-    double conducting_sum = 0.0;
-    int finite = 0, open_samples = 0, in_window = 0;
+    RunningStats R, conducting;  // R over the samples that conduct
+    int open_samples = 0;
     for (std::size_t i = 0; i < sample_times.size(); ++i) {
       if (sample_times[i] < el.statistics_from - 0.5 * plan.dt) continue;
-      ++in_window;
-      conducting_sum += sample_conducting[i];
+      conducting.add(sample_conducting[i]);
       window.push_back(sample_resistance[i]);
-      if (!std::isfinite(sample_resistance[i])) {
+      if (std::isfinite(sample_resistance[i]))
+        R.add(sample_resistance[i]);
+      else
         ++open_samples;
-        continue;
-      }
-      ++finite;
-      sum += sample_resistance[i];
-      sum2 += sample_resistance[i] * sample_resistance[i];
-      rmin = std::min(rmin, sample_resistance[i]);
-      rmax = std::max(rmax, sample_resistance[i]);
     }
     auto number_or_null = [](bool ok, double v) { return ok ? json(v) : json(nullptr); };
-    const double mean = finite ? sum / finite : 0.0;
+    const bool finite = R.count > 0;
     json e = {{"backend", el.backend},
               {"model", el.model},
               {"sample_rate_hz", el.sample_rate},
               {"samples", sample_times.size()},
               {"statistics_from_s", el.statistics_from},
-              {"samples_in_window", in_window},
-              {"R_mean_ohm", number_or_null(finite > 0, mean)},
-              {"R_rms_ohm", number_or_null(finite > 0, std::sqrt(finite ? sum2 / finite : 0.0))},
-              {"R_std_ohm",
-               number_or_null(finite > 1,
-                              std::sqrt(std::max(0.0, sum2 / std::max(1, finite) - mean * mean)))},
-              {"R_min_ohm", number_or_null(finite > 0, rmin)},
-              {"R_max_ohm", number_or_null(finite > 0, rmax)},
-              {"conducting_balls_mean",
-               number_or_null(in_window > 0, conducting_sum / std::max(1, in_window))},
+              {"samples_in_window", conducting.count},
+              {"R_mean_ohm", number_or_null(finite, R.mean())},
+              {"R_rms_ohm", number_or_null(finite, R.rms())},
+              {"R_std_ohm", number_or_null(R.count > 1, R.std_dev())},
+              {"R_min_ohm", number_or_null(finite, R.min)},
+              {"R_max_ohm", number_or_null(finite, R.max)},
+              {"conducting_balls_mean", number_or_null(conducting.count > 0, conducting.mean())},
               {"open_samples", open_samples},
-              {"open", finite == 0}};
+              {"open", !finite}};
     // The spectrum of R(t) over the window; with open samples, that of the conductance
     // 1/R (0 when open), which stays finite.
     if (window.size() >= 8) {
