@@ -15,8 +15,10 @@
 #include <thread>
 
 #include "output/h5file.hpp"
+#include "summary_checks.hpp"
 
 namespace fs = std::filesystem;
+using bearingsim::app::testing::vertical_sum;
 using nlohmann::json;
 
 namespace {
@@ -101,11 +103,7 @@ TEST(Cli, ShortRunWritesTheDocumentedLayout) {
   EXPECT_EQ(s["load_distribution_snapshots"].size(), 1u);
   // Equilibrium of the shaft: the balls' loads carry Fr (the run is short and dynamic,
   // so only roughly).
-  double vertical = 0.0;
-  for (std::size_t i = 0; i < s["load_distribution"]["Q_N"].size(); ++i)
-    vertical += s["load_distribution"]["Q_N"][i].get<double>() *
-                std::cos(s["load_distribution"]["psi_deg"][i].get<double>() * M_PI / 180.0);
-  EXPECT_NEAR(vertical, 6000.0, 600.0);
+  EXPECT_NEAR(vertical_sum(s["load_distribution"]), 6000.0, 600.0);
 
   auto file = bearingsim::output::H5File::open_read_only(out / "results.h5");
   EXPECT_EQ(file.string_attribute("/", "status"), "complete");

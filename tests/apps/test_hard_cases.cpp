@@ -11,9 +11,11 @@
 #include "output/h5file.hpp"
 #include "run/run.hpp"
 #include "scene/scene.hpp"
+#include "summary_checks.hpp"
 
 namespace fs = std::filesystem;
 using namespace bearingsim::app;
+using bearingsim::app::testing::vertical_sum;
 using nlohmann::json;
 
 namespace {
@@ -47,14 +49,6 @@ void expect_finite(const json& j, const std::string& path = "") {
   } else if (j.is_array()) {
     for (std::size_t i = 0; i < j.size(); ++i) expect_finite(j[i], path + "/" + std::to_string(i));
   }
-}
-
-// Σ Q·cos ψ over the balls, from the given race's loads.
-double vertical_sum(const json& d, const char* race = "Q_N") {
-  double sum = 0.0;
-  for (std::size_t i = 0; i < d[race].size(); ++i)
-    sum += d[race][i].get<double>() * std::cos(d["psi_deg"][i].get<double>() * M_PI / 180.0);
-  return sum;
 }
 
 }  // namespace

@@ -10,9 +10,11 @@
 #include "run/run.hpp"
 #include "run/static.hpp"
 #include "scene/scene.hpp"
+#include "summary_checks.hpp"
 
 namespace fs = std::filesystem;
 using namespace bearingsim::app;
+using bearingsim::app::testing::vertical_sum;
 using nlohmann::json;
 
 namespace {
@@ -36,14 +38,6 @@ json run(const std::string& scene, const std::vector<std::string>& overrides,
 const json& static_summary() {
   static const json s = run("6208_rigid_static.toml", {}, "static");
   return s;
-}
-
-double vertical_sum(const json& distribution) {
-  double sum = 0.0;
-  for (std::size_t i = 0; i < distribution["Q_N"].size(); ++i)
-    sum += distribution["Q_N"][i].get<double>() *
-           std::cos(distribution["psi_deg"][i].get<double>() * std::numbers::pi / 180.0);
-  return sum;
 }
 
 }  // namespace
