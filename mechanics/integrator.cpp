@@ -4,14 +4,14 @@
 
 namespace bearingsim::mechanics {
 
-void VerletIntegrator::init(RigidBearing& system, double dt) {
+void VerletIntegrator::init(BearingModel& system, double dt) {
   dt_ = dt;
   system.set_time_step(dt);
   system.update_neighbours();
   system.compute_forces();
 }
 
-void VerletIntegrator::step(RigidBearing& system) {
+void VerletIntegrator::step(BearingModel& system) {
   const double half = 0.5 * dt_;
   system.kick(half);
   system.drift(dt_);

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "mechanics/rigid_bearing.hpp"
+#include "mechanics/bearing_model.hpp"
 
 namespace bearingsim::mechanics {
 
@@ -14,8 +14,8 @@ class Integrator {
  public:
   virtual ~Integrator() = default;
   virtual std::string name() const = 0;
-  virtual void init(RigidBearing& system, double dt) = 0;
-  virtual void step(RigidBearing& system) = 0;
+  virtual void init(BearingModel& system, double dt) = 0;
+  virtual void step(BearingModel& system) = 0;
 };
 
 // Velocity Verlet (kick–drift–kick). Forces are evaluated with the half-step velocities,
@@ -23,8 +23,8 @@ class Integrator {
 class VerletIntegrator final : public Integrator {
  public:
   std::string name() const override { return "verlet"; }
-  void init(RigidBearing& system, double dt) override;
-  void step(RigidBearing& system) override;
+  void init(BearingModel& system, double dt) override;
+  void step(BearingModel& system) override;
 
  private:
   double dt_ = 0.0;

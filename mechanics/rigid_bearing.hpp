@@ -16,55 +16,11 @@
 #include <type_traits>
 #include <vector>
 
+#include "mechanics/bearing_model.hpp"
 #include "mechanics/contact_law.hpp"
 #include "mechanics/packing.hpp"
 
 namespace bearingsim::mechanics {
-
-struct Material {
-  std::string name;
-  double youngs_modulus = 210e9;  // [Pa]
-  double poisson_ratio = 0.3;
-  double density = 7800.0;      // [kg/m³]
-  double conductivity = 5.8e7;  // [S/m] (used by the electrical coupling)
-};
-
-struct BearingGeometry {
-  int balls = 9;
-  double ball_radius = 0.0063;          // [m]
-  double cage_radius = 0.0042;          // [m]
-  double inner_race_radius = 0.024;     // [m]
-  double outer_race_radius = 0.0366;    // [m]
-  double inner_ring_thickness = 0.003;  // [m]
-  double outer_ring_thickness = 0.003;  // [m]
-  double depth = 0.01;                  // [m] depth l of the 2D slice
-  double clearance = 0.0;               // [m] diametral clearance Pd (Harris)
-  // The outer race grows by Pd/2, so that a centred ball has Pd/4 of play on each side.
-  double effective_outer_race_radius() const { return outer_race_radius + 0.5 * clearance; }
-  double pitch_radius() const { return 0.5 * (inner_race_radius + effective_outer_race_radius()); }
-  void validate() const;  // throws std::invalid_argument naming the bad field
-};
-
-// What runs. An effect that is off is not in the compiled kernel that runs.
-struct Effects {
-  bool friction = true;
-  bool damping = true;
-  bool gravity = false;
-  bool record_micro_contacts = true;
-};
-
-// Load and speed applied to the shaft, as functions of time.
-struct Drive {
-  double load_x = 0.0, load_y = -6000.0;  // [N] radial load Fr on the shaft
-  double load_ramp = 0.0;                 // [s] linear ramp of the load from t = 0
-  double speed = 0.0;                     // [rad/s] final shaft speed (counter-clockwise > 0)
-  double speed_start = 0.0;               // [s] when the speed ramp starts
-  double speed_ramp = 0.0;                // [s] ramp duration
-  double gravity = 9.81;                  // [m/s²] along −y, when the effect is on
-  double load_factor(double t) const;
-  double speed_at(double t) const;
-  double angle_at(double t) const;  // ∫ speed dt from 0
-};
 
 struct RigidBearingConfig {
   BearingGeometry geometry;
@@ -77,92 +33,73 @@ struct RigidBearingConfig {
   double neighbour_skin = 0.0;    // [m]; 0 = the ring particles' mean radius
 };
 
-enum RaceId : int { outer_race = 0, inner_race = 1 };
-
-struct MicroContact {
-  int ball = 0;
-  int race = 0;               // RaceId
-  int particle = 0;           // index in that ring's packing
-  double normal_force = 0.0;  // [N]
-  double x = 0.0, y = 0.0;    // [m] contact point, world frame
-};
-
-struct BallLoads {
-  std::vector<double> psi;      // [rad] from the load direction, in (−π, π]
-  std::vector<double> outer_Q;  // [N] radial load on the ball from the outer race
-  std::vector<double> inner_Q;  // [N] from the inner race
-  std::vector<int> outer_contacts, inner_contacts;  // micro-contacts per ball and race
-};
-
-struct EnergyBreakdown {
-  double kinetic = 0.0;    // [J] balls (translation and spin), cage, shaft translation
-  double potential = 0.0;  // [J] normal and tangential springs of all contacts
-  double total() const { return kinetic + potential; }
-};
-
-class RigidBearing {
+class RigidBearing final : public BearingModel {
  public:
   RigidBearing(const RigidBearingConfig& config, Packing outer_ring, Packing inner_ring);
 
   // --- what an integrator needs -------------------------------------------------------
-  void set_time_step(double dt) { dt_ = dt; }
-  double time_step() const { return dt_; }
-  double time() const { return time_; }
-  long long steps() const { return steps_; }
-  void kick(double h);       // velocities += accelerations·h
-  void drift(double dt);     // positions += velocities·dt; time += dt; shaft pose updated
-  void update_neighbours();  // rebuild the lists of the balls that moved half a skin
-  void compute_forces();     // with the kernel chosen at construction
-  void count_step() { ++steps_; }
+  void set_time_step(double dt) override { dt_ = dt; }
+  double time_step() const override { return dt_; }
+  double time() const override { return time_; }
+  long long steps() const override { return steps_; }
+  void kick(double h) override;       // velocities += accelerations·h
+  void drift(double dt) override;     // positions += velocities·dt; time += dt; shaft pose updated
+  void update_neighbours() override;  // rebuild the lists of the balls that moved half a skin
+  void compute_forces() override;     // with the kernel chosen at construction
+  void count_step() override { ++steps_; }
 
   // The next compute_forces() also records per-ball loads and the micro-contact list.
-  void request_recording() { record_next_ = true; }
+  void request_recording() override { record_next_ = true; }
 
   // --- sizes and constants ------------------------------------------------------------
-  int balls() const { return geometry_.balls; }
+  int balls() const override { return geometry_.balls; }
   int cage_elements() const { return geometry_.balls; }
   std::size_t ring_particles(int race) const { return ring_packing_[race].size(); }
-  const Packing& ring_packing(int race) const { return ring_packing_[race]; }
+  const Packing& ring_packing(int race) const override { return ring_packing_[race]; }
   double ball_mass() const { return ball_mass_; }
   double cage_mass() const { return cage_mass_; }
   double shaft_mass() const { return shaft_mass_; }
   // The explicit scheme's stable step from the stiffest spring and the lightest body,
   // including damping and the number of simultaneous contacts (MODEL §5).
-  double critical_time_step() const { return critical_dt_; }
+  double critical_time_step() const override { return critical_dt_; }
   const RigidBearingConfig& config() const { return config_; }
-  const BearingGeometry& geometry() const { return geometry_; }
+  const BearingGeometry& geometry() const override { return geometry_; }
 
   // --- state --------------------------------------------------------------------------
-  std::span<const double> ball_x() const { return ball_x_; }
-  std::span<const double> ball_y() const { return ball_y_; }
-  std::span<const double> ball_angle() const { return ball_angle_; }
-  std::span<const double> ball_spin() const { return ball_w_; }
-  std::span<const double> cage_angle() const { return cage_psi_; }  // ψ on the pitch circle
-  std::span<const double> cage_speed() const { return cage_w_; }    // [rad/s]
-  double mean_cage_speed() const;
-  double shaft_x() const { return shaft_x_; }
-  double shaft_y() const { return shaft_y_; }
-  double shaft_angle() const { return shaft_angle_; }
-  double shaft_speed() const { return shaft_w_; }
+  std::span<const double> ball_x() const override { return ball_x_; }
+  std::span<const double> ball_y() const override { return ball_y_; }
+  std::span<const double> ball_angle() const override { return ball_angle_; }
+  std::span<const double> ball_spin() const override { return ball_w_; }
+  std::span<const double> cage_angle() const override {
+    return cage_psi_;
+  }                                                                        // ψ on the pitch circle
+  std::span<const double> cage_speed() const override { return cage_w_; }  // [rad/s]
+  double mean_cage_speed() const override;
+  double shaft_x() const override { return shaft_x_; }
+  double shaft_y() const override { return shaft_y_; }
+  double shaft_angle() const override { return shaft_angle_; }
+  double shaft_speed() const override { return shaft_w_; }
   // Net force on the shaft (load + contacts) [N]: zero at static equilibrium.
-  double shaft_force_x() const { return shaft_fx_; }
-  double shaft_force_y() const { return shaft_fy_; }
-  double applied_load_x() const;
-  double applied_load_y() const;
+  double shaft_force_x() const override { return shaft_fx_; }
+  double shaft_force_y() const override { return shaft_fy_; }
+  double applied_load_x() const override;
+  double applied_load_y() const override;
   // Shaft displacement along the load direction [m] (δr of the theory).
-  double shaft_deflection() const;
+  double shaft_deflection() const override;
 
   // Set by the last recording force evaluation.
-  const BallLoads& ball_loads() const { return ball_loads_; }
-  std::span<const MicroContact> micro_contacts() const { return micro_contacts_; }
-  double shaft_friction_torque() const { return shaft_torque_; }  // [N·m] from the last recording
+  const BallLoads& ball_loads() const override { return ball_loads_; }
+  std::span<const MicroContact> micro_contacts() const override { return micro_contacts_; }
+  double shaft_friction_torque() const override {
+    return shaft_torque_;
+  }  // [N·m] from the last recording
 
-  EnergyBreakdown energy() const;
-  double ball_psi(int ball) const;  // ψ of a ball now [rad]
+  EnergyBreakdown energy() const override;
+  double ball_psi(int ball) const override;  // ψ of a ball now [rad]
 
   // A finite-state check for the watchdog: returns an empty string when all is well, else
   // a description naming the element ("ball 3 left the bearing ...").
-  std::string check_state() const;
+  std::string check_state() const override;
 
   // Sets ball velocities (tests: energy conservation, impacts).
   void set_ball_velocity(int ball, double vx, double vy, double spin);

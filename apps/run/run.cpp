@@ -62,7 +62,7 @@ double loaded_threshold(double Fr) {
 }
 
 // One instant of the load distribution, as the summary holds it.
-json load_distribution_json(const RigidBearing& bearing, double t, double Fr) {
+json load_distribution_json(const mechanics::BearingModel& bearing, double t, double Fr) {
   const auto& loads = bearing.ball_loads();
   const std::vector<int> order = balls_by_psi(loads.psi);
   json balls = json::array(), contacts = json::array();
@@ -88,7 +88,7 @@ json load_distribution_json(const RigidBearing& bearing, double t, double Fr) {
           {"micro_contacts_inner_outer", contacts}};
 }
 
-json theory_json(const RigidBearing& bearing, const RunPlan& plan) {
+json theory_json(const mechanics::BearingModel& bearing, const RunPlan& plan) {
   const auto& loads = bearing.ball_loads();
   const double Fr = std::hypot(plan.bearing.drive.load_x, plan.bearing.drive.load_y);
   const double N = plan.bearing.contact.exponent_used();
@@ -156,14 +156,8 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   const double packing_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
   const std::size_t outer_n = rings.outer.size(), inner_n = rings.inner.size();
-  std::unique_ptr<RigidBearing> bearing_ptr;
-  try {
-    bearing_ptr = std::make_unique<RigidBearing>(plan.bearing, std::move(rings.outer),
-                                                 std::move(rings.inner));
-  } catch (const std::invalid_argument& e) {
-    throw SceneError(e.what());
-  }
-  RigidBearing& bearing = *bearing_ptr;
+  std::unique_ptr<mechanics::BearingModel> bearing_ptr = make_bearing_model(plan, std::move(rings));
+  mechanics::BearingModel& bearing = *bearing_ptr;
   const double dt_critical = bearing.critical_time_step();
   if (plan.dt > dt_critical) {
     std::ostringstream os;
@@ -174,7 +168,11 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
 
   json initial_state = {{"kind", "rest"}};
   if (plan.start_from_equilibrium) {
-    const auto eq = mechanics::solve_static_equilibrium(bearing);
+    auto* rigid = dynamic_cast<RigidBearing*>(&bearing);
+    if (rigid == nullptr)
+      throw SceneError(
+          "time.initial_state = \"equilibrium\": the static solver handles rigid rings only");
+    const auto eq = mechanics::solve_static_equilibrium(*rigid);
     if (!eq.solver.converged)
       throw SceneError("time.initial_state = \"equilibrium\": the static solve did not converge (" +
                        eq.solver.message + ")");

@@ -288,4 +288,14 @@ RingPackings make_ring_packings(const RunPlan& plan) {
   return rings;
 }
 
+std::unique_ptr<mechanics::BearingModel> make_bearing_model(const RunPlan& plan,
+                                                            RingPackings rings) {
+  try {
+    return std::make_unique<mechanics::RigidBearing>(plan.bearing, std::move(rings.outer),
+                                                     std::move(rings.inner));
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(e.what());
+  }
+}
+
 }  // namespace bearingsim::app

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -56,5 +57,10 @@ struct RingPackings {
   mechanics::Packing outer, inner;
 };
 RingPackings make_ring_packings(const RunPlan& plan);
+
+// The bearing model the plan asks for (rings.mode), built on the plan's packings; throws
+// SceneError for a geometry the model refuses.
+std::unique_ptr<mechanics::BearingModel> make_bearing_model(const RunPlan& plan,
+                                                            RingPackings rings);
 
 }  // namespace bearingsim::app
