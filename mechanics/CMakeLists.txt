@@ -3,6 +3,6 @@ set(mech_deps Eigen3::Eigen)
 if(OpenMP_CXX_FOUND)
   list(APPEND mech_deps OpenMP::OpenMP_CXX)
 endif()
-# SUNDIALS is private: only kinsol_solver.cpp sees its headers.
+# SUNDIALS is private: only kinsol_solver.cpp and cvode_solver.cpp see its headers.
 bearingsim_add_library(mechanics PUBLIC ${mech_deps}
-  PRIVATE SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+  PRIVATE SUNDIALS::kinsol SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)

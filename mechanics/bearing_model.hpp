@@ -128,4 +128,30 @@ class BearingModel {
   virtual std::string check_state() const = 0;
 };
 
+// The rigid bearing as a first-order ODE system y' = f(t, y), for an adaptive integrator
+// (CVODE). y holds the bodies' positions and velocities and the tangential springs of the
+// contacts closed when the form was last prepared. Contacts that open or close change the
+// form: root functions tell where, and the integrator re-prepares there.
+class OdeModel {
+ public:
+  virtual ~OdeModel() = default;
+  // Fixes the closed contacts at the current state (springs projected onto their Coulomb
+  // caps, open contacts' springs zeroed) and returns the size of y.
+  virtual std::size_t ode_prepare() = 0;
+  virtual void ode_state(std::span<double> y) const = 0;
+  // Per component, the scale of its absolute tolerance: 1 for lengths and angles, a
+  // frequency for velocities (so that one atol in metres serves all).
+  virtual void ode_tolerance_scale(std::span<double> scale) const = 0;
+  // Components from here on are tangential springs.
+  virtual std::size_t ode_first_spring() const = 0;
+  // Makes y the model's state at time t (what observers then read).
+  virtual void ode_set_state(double t, std::span<const double> y) = 0;
+  virtual void ode_rhs(double t, std::span<const double> y, std::span<double> ydot) = 0;
+  virtual std::size_t ode_root_count() const = 0;
+  virtual void ode_roots(double t, std::span<const double> y, std::span<double> g) = 0;
+  // Forces (and, if requested, the recording) at the state last set, without moving the
+  // springs: what the run's observers read after an ODE step.
+  virtual void ode_observe() = 0;
+};
+
 }  // namespace bearingsim::mechanics

@@ -144,6 +144,7 @@ RigidBearing::RigidBearing(const RigidBearingConfig& config, Packing outer_ring,
   cage_w_.assign(Z, 0.0);
   cage_torque_.assign(Z, 0.0);
   cage_tangential_.assign(Z, {0.0, 0.0});
+  cage_ode_index_.assign(Z, {-1, -1});
   // The load direction: ψ is measured from it (ψ = 0 is the "south pole" for Fr along −y).
   const double lx = config_.drive.load_x, ly = config_.drive.load_y;
   const double load_dir = (lx == 0.0 && ly == 0.0) ? -0.5 * pi : std::atan2(ly, lx);
@@ -252,10 +253,17 @@ void RigidBearing::rebuild_list(int race, int ball, double lx, double ly) {
   std::sort(list.slot.begin(), list.slot.end());
   // Carry the contact history of pairs that stay in the list (both lists are sorted).
   list.tangential.assign(list.slot.size(), 0.0);
+  std::vector<int> old_index;
+  old_index.swap(list.ode_index);
+  list.ode_index.assign(list.slot.size(), -1);
+  const bool carry_index = old_index.size() == old_slot.size();
   std::size_t j = 0;
   for (std::size_t i = 0; i < list.slot.size(); ++i) {
     while (j < old_slot.size() && old_slot[j] < list.slot[i]) ++j;
-    if (j < old_slot.size() && old_slot[j] == list.slot[i]) list.tangential[i] = old_ut[j];
+    if (j < old_slot.size() && old_slot[j] == list.slot[i]) {
+      list.tangential[i] = old_ut[j];
+      if (carry_index) list.ode_index[i] = old_index[j];
+    }
   }
   list.built_x = lx;
   list.built_y = ly;
@@ -311,7 +319,7 @@ double RigidBearing::applied_load_y() const {
   return config_.drive.load_y * config_.drive.load_factor(time_);
 }
 
-template <class Law, bool kFriction, bool kDamping, bool kRecord>
+template <class Law, bool kFriction, bool kDamping, bool kRecord, bool kOde>
 void RigidBearing::forces(const Law& law) {
   const int Z = geometry_.balls;
   const double dt = dt_;
@@ -364,7 +372,7 @@ void RigidBearing::forces(const Law& law) {
         const double rsum = rb + r.radius[s];
         const double d2 = dx * dx + dy * dy;
         if (d2 >= rsum * rsum) {
-          list.tangential[k] = 0.0;  // the contact is open: its history goes
+          if constexpr (!kOde) list.tangential[k] = 0.0;  // the contact is open: its history goes
           continue;
         }
         const double d = std::sqrt(d2);
@@ -382,8 +390,21 @@ void RigidBearing::forces(const Law& law) {
         }
         const double vn = vx * nx + vy * ny;
         const double vt = -vx * ny + vy * nx;
-        const ContactForce f = contact_force<Law, kFriction, kDamping>(
-            law, r.with_ball[s], mu, delta, vn, vt, dt, list.tangential[k]);
+        ContactForce f;
+        if constexpr (kOde) {
+          const int i = kFriction ? list.ode_index[k] : -1;
+          const double ut = i >= 0 ? ode_y_[i] : 0.0;
+          double capped = ut;
+          f = contact_force<Law, kFriction, kDamping>(law, r.with_ball[s], mu, delta, vn, vt, 0.0,
+                                                      capped);
+          // ut' = vt, except while sliding further the way it slides: the spring then
+          // holds at its cap instead of winding up (the cap itself is restored when the
+          // form is next prepared).
+          if (i >= 0) ode_ydot_[i] = (capped != ut && vt * ut > 0.0) ? 0.0 : vt;
+        } else {
+          f = contact_force<Law, kFriction, kDamping>(law, r.with_ball[s], mu, delta, vn, vt, dt,
+                                                      list.tangential[k]);
+        }
         const double Fx = f.normal * nx - f.tangential * ny;
         const double Fy = f.normal * ny + f.tangential * nx;
         fx += Fx;
@@ -429,7 +450,7 @@ void RigidBearing::forces(const Law& law) {
       const double d2 = dx * dx + dy * dy;
       double& ut = cage_tangential_[b][side];
       if (d2 >= rsum * rsum) {
-        ut = 0.0;
+        if constexpr (!kOde) ut = 0.0;
         continue;
       }
       const double d = std::sqrt(d2);
@@ -443,8 +464,17 @@ void RigidBearing::forces(const Law& law) {
       const double vy = ball_vy_[b] - ball_w_[b] * nx * ball_arm - (w * qx);
       const double vn = vx * nx + vy * ny;
       const double vt = -vx * ny + vy * nx;
-      const ContactForce f =
-          contact_force<Law, kFriction, kDamping>(law, ball_cage_, mu, delta, vn, vt, dt, ut);
+      ContactForce f;
+      if constexpr (kOde) {
+        const int i = kFriction ? cage_ode_index_[b][side] : -1;
+        const double u = i >= 0 ? ode_y_[i] : 0.0;
+        double capped = u;
+        f = contact_force<Law, kFriction, kDamping>(law, ball_cage_, mu, delta, vn, vt, 0.0,
+                                                    capped);
+        if (i >= 0) ode_ydot_[i] = (capped != u && vt * u > 0.0) ? 0.0 : vt;
+      } else {
+        f = contact_force<Law, kFriction, kDamping>(law, ball_cage_, mu, delta, vn, vt, dt, ut);
+      }
       const double Fx = f.normal * nx - f.tangential * ny;
       const double Fy = f.normal * ny + f.tangential * nx;
       ball_fx_[b] += Fx;
@@ -508,6 +538,7 @@ void RigidBearing::select_kernels() {
     auto choose = [&]<bool F, bool D>() {
       kernel_ = [](RigidBearing& s) { s.forces<Law, F, D, false>(s.law_object<Law>()); };
       recording_kernel_ = [](RigidBearing& s) { s.forces<Law, F, D, true>(s.law_object<Law>()); };
+      ode_kernel_ = [](RigidBearing& s) { s.forces<Law, F, D, false, true>(s.law_object<Law>()); };
     };
     if (fx.friction && fx.damping)
       choose.template operator()<true, true>();

@@ -33,7 +33,7 @@ struct RigidBearingConfig {
   double neighbour_skin = 0.0;    // [m]; 0 = the ring particles' mean radius
 };
 
-class RigidBearing final : public BearingModel {
+class RigidBearing final : public BearingModel, public OdeModel {
  public:
   RigidBearing(const RigidBearingConfig& config, Packing outer_ring, Packing inner_ring);
 
@@ -112,6 +112,17 @@ class RigidBearing final : public BearingModel {
   std::span<const double> ball_force_x() const { return ball_fx_; }
   std::span<const double> ball_force_y() const { return ball_fy_; }
 
+  // --- the ODE form (rigid_bearing_ode.cpp) --------------------------------------------
+  std::size_t ode_prepare() override;
+  void ode_state(std::span<double> y) const override;
+  void ode_tolerance_scale(std::span<double> scale) const override;
+  std::size_t ode_first_spring() const override { return ode_body_size(); }
+  void ode_set_state(double t, std::span<const double> y) override;
+  void ode_rhs(double t, std::span<const double> y, std::span<double> ydot) override;
+  std::size_t ode_root_count() const override { return std::size_t(6 * geometry_.balls); }
+  void ode_roots(double t, std::span<const double> y, std::span<double> g) override;
+  void ode_observe() override;
+
  private:
   struct Race {
     // The race layer of a ring: the particles a ball can reach, sorted by polar angle in
@@ -125,6 +136,7 @@ class RigidBearing final : public BearingModel {
   struct NeighbourList {
     std::vector<int> slot;                // indices into Race arrays
     std::vector<double> tangential;       // contact history ut of each slot [m]
+    std::vector<int> ode_index;           // where the ODE form holds ut, or −1
     double built_x = 0.0, built_y = 0.0;  // ball position in the race's frame at build time
     bool built = false;
   };
@@ -134,8 +146,11 @@ class RigidBearing final : public BearingModel {
   void ball_local(int race, int ball, double& lx, double& ly) const;
   double estimate_critical_time_step() const;
 
-  template <class Law, bool kFriction, bool kDamping, bool kRecord>
+  // kOde: the springs are read from ode_y_ and their rates written to ode_ydot_, the lists'
+  // own springs are left alone (the ODE form's right-hand side).
+  template <class Law, bool kFriction, bool kDamping, bool kRecord, bool kOde = false>
   void forces(const Law& law);
+  std::size_t ode_body_size() const { return std::size_t(8 * geometry_.balls + 4); }
   template <class Law>
   double potential_energy(const Law& law) const;
   void select_kernels();
@@ -165,6 +180,7 @@ class RigidBearing final : public BearingModel {
   double cage_radius_ = 0.0, cage_mass_ = 0.0, cage_inertia_ = 0.0, pitch_radius_ = 0.0;
   std::vector<double> cage_psi_, cage_w_, cage_torque_;
   std::vector<std::array<double, 2>> cage_tangential_;  // ut with cage b−1 and cage b
+  std::vector<std::array<int, 2>> cage_ode_index_;      // where the ODE form holds them, or −1
   PairConstants ball_cage_;
   // Shaft (with the inner ring).
   double shaft_mass_ = 0.0;
@@ -179,7 +195,10 @@ class RigidBearing final : public BearingModel {
 
   using Kernel = void (*)(RigidBearing&);
   using EnergyKernel = double (*)(const RigidBearing&);
-  Kernel kernel_ = nullptr, recording_kernel_ = nullptr;
+  Kernel kernel_ = nullptr, recording_kernel_ = nullptr, ode_kernel_ = nullptr;
+  const double* ode_y_ = nullptr;  // set only while ode_kernel_ runs
+  double* ode_ydot_ = nullptr;
+  std::size_t ode_size_ = 0;
   EnergyKernel energy_kernel_ = nullptr;
   HertzLaw hertz_;
   LinearLaw linear_;

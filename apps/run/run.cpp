@@ -132,7 +132,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   const RunPlan plan = plan_run(scene);
   auto integrator = [&] {
     try {
-      return mechanics::make_integrator(plan.integrator);
+      return mechanics::make_integrator(plan.integrator, plan.integrator_options);
     } catch (const std::invalid_argument& e) {
       throw SceneError(std::string("time.integrator: ") + e.what());
     }
@@ -159,7 +159,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   std::unique_ptr<mechanics::BearingModel> bearing_ptr = make_bearing_model(plan, std::move(rings));
   mechanics::BearingModel& bearing = *bearing_ptr;
   const double dt_critical = bearing.critical_time_step();
-  if (plan.dt > dt_critical) {
+  if (integrator->is_explicit() && plan.dt > dt_critical) {
     std::ostringstream os;
     os << "time.dt: " << plan.dt << " s is above this scene's stable limit " << dt_critical
        << " s (explicit scheme; lower time.dt)";
@@ -378,6 +378,10 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   SignalGuard signals;
   Progress progress(options.quiet, plan.output.progress_interval);
   bearing.request_recording();
+  // The coupling window is the electrical sampling period (else the output interval):
+  // an adaptive integrator lands exactly on each window's end.
+  integrator->set_coupling_window(
+      clock ? std::max(1LL, (long long)std::llround(clock->period_s() / plan.dt)) : output_every);
   integrator->init(bearing, plan.dt);
   write_frame(0);
   const auto loop_start = std::chrono::steady_clock::now();
@@ -467,6 +471,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
                      {"settled", settled},
                      {"initial_state", initial_state},
                      {"integrator", integrator->name()}};
+  for (const auto& [name, value] : integrator->counters()) summary["time"][name] = value;
   summary["load_distribution"] = load_distribution_json(bearing, bearing.time(), Fr);
   summary["load_distribution_snapshots"] = snapshots;
   {

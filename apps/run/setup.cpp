@@ -206,6 +206,19 @@ RunPlan plan_run(const Scene& scene) {
   plan.dt = scene.number("time.dt");
   plan.duration = scene.number("time.duration");
   plan.integrator = scene.string("time.integrator");
+  auto& cvode = plan.integrator_options.cvode;
+  cvode.method = scene.string("time.cvode_method");
+  cvode.relative_tolerance = scene.number("time.cvode_rtol");
+  cvode.absolute_tolerance = scene.number("time.cvode_atol");
+  cvode.max_step = scene.number("time.cvode_max_step");
+  cvode.spring_absolute_tolerance = scene.number("time.cvode_spring_atol");
+  require(cvode.spring_absolute_tolerance > 0.0, "time.cvode_spring_atol", "must be positive",
+          cvode.spring_absolute_tolerance);
+  require(cvode.relative_tolerance > 0.0 && cvode.relative_tolerance < 1.0, "time.cvode_rtol",
+          "must lie in (0, 1)", cvode.relative_tolerance);
+  require(cvode.absolute_tolerance > 0.0, "time.cvode_atol", "must be positive",
+          cvode.absolute_tolerance);
+  require(cvode.max_step >= 0.0, "time.cvode_max_step", "must not be negative", cvode.max_step);
   plan.stop_when_settled = scene.boolean("time.stop_when_settled");
   plan.start_from_equilibrium = scene.string("time.initial_state") == "equilibrium";
   if (plan.start_from_equilibrium) d.load_ramp = 0.0;  // the full load is on from t = 0

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mechanics/integrator.hpp"
 #include "mechanics/packing.hpp"
 #include "mechanics/rigid_bearing.hpp"
 #include "scene/scene.hpp"
@@ -41,6 +42,7 @@ struct RunPlan {
   std::filesystem::path packing_cache;
   double dt = 1e-8, duration = 0.012;
   std::string integrator = "verlet";
+  mechanics::IntegratorOptions integrator_options;
   bool stop_when_settled = false;
   bool start_from_equilibrium = false;
   double settle_tolerance = 1e-6;

@@ -84,7 +84,28 @@ std::vector<KeySpec> make_keys() {
 
       {"time.dt", K::number, "1e-8", "s", "Time step; refused above the computed stable limit."},
       {"time.duration", K::number, "0.012", "s", "Simulated time."},
-      {"time.integrator", K::string, "\"verlet\"", "-", "Time integrator.", {"verlet"}},
+      {"time.integrator",
+       K::string,
+       "\"verlet\"",
+       "-",
+       "Time integrator: explicit velocity Verlet, or SUNDIALS CVODE (rigid rings; adaptive, "
+       "time.dt is then only where the run looks at the state).",
+       {"verlet", "cvode"}},
+      {"time.cvode_method",
+       K::string,
+       "\"adams\"",
+       "-",
+       "CVODE's method: Adams–Moulton with fixed-point iteration (non-stiff) or BDF with "
+       "Newton and a dense Jacobian.",
+       {"adams", "bdf"}},
+      {"time.cvode_rtol", K::number, "1e-6", "-", "CVODE's relative tolerance."},
+      {"time.cvode_atol", K::number, "1e-12", "m",
+       "CVODE's absolute tolerance on lengths (velocities are weighed by the contact "
+       "frequency, angles by their radius)."},
+      {"time.cvode_spring_atol", K::number, "1e-9", "m",
+       "CVODE's absolute tolerance on the tangential springs (their rate jumps at stick–slip; "
+       "a tolerance as tight as the positions' costs ~100× the time for no gain on Qmax or R)."},
+      {"time.cvode_max_step", K::number, "0", "s", "Largest CVODE step; 0 = no limit."},
       {"time.initial_state",
        K::string,
        "\"rest\"",

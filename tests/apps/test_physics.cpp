@@ -112,3 +112,29 @@ TEST(RigidDynamic, CageTurnsAtTheKinematicSpeedAndTheLoadStaysNearTheStaticOne) 
   EXPECT_EQ(s["electrical"]["open_samples"].get<int>(), 0);
   EXPECT_EQ(s["electrical"]["samples"].get<int>(), 601);
 }
+
+// CVODE and Verlet on the paper's dynamic case, through the run-up (load ramp, speed ramp
+// to 500 rad/s) to 3 ms: the same Qmax over the frames and the same resistance. Verlet at
+// the paper's 1e-8 s is the reference; CVODE looks at the state every 1e-7 s and lands
+// exactly on every 20 µs coupling window.
+TEST(RigidDynamic, CvodeAndVerletAgreeOnQmaxAndResistance) {
+  const std::vector<std::string> common = {"time.duration=0.003", "output.snapshots=[]"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    return extra;
+  };
+  const json verlet = run("6208_rigid_dynamic.toml", with({}), "verlet");
+  const json cvode =
+      run("6208_rigid_dynamic.toml",
+          with({"time.integrator=\"cvode\"", "time.dt=1e-7", "time.cvode_rtol=1e-8"}), "cvode");
+  ASSERT_EQ(cvode["time"]["integrator"], "cvode");
+  EXPECT_GT(cvode["time"]["contact_events"].get<double>(), 100.0);
+  const double q_verlet = verlet["load_statistics"]["Qmax_mean_N"].get<double>();
+  const double q_cvode = cvode["load_statistics"]["Qmax_mean_N"].get<double>();
+  EXPECT_NEAR(q_cvode / q_verlet, 1.0, 0.01) << q_cvode << " vs " << q_verlet;
+  const double r_verlet = verlet["electrical"]["R_mean_ohm"].get<double>();
+  const double r_cvode = cvode["electrical"]["R_mean_ohm"].get<double>();
+  EXPECT_NEAR(r_cvode / r_verlet, 1.0, 0.01) << r_cvode << " vs " << r_verlet;
+  EXPECT_NEAR(cvode["kinematics"]["cage_rad_s"].get<double>(),
+              verlet["kinematics"]["cage_rad_s"].get<double>(), 0.01 * 198.0);
+}
