@@ -41,6 +41,10 @@ struct Effects {
   bool damping = true;
   bool gravity = false;
   bool record_micro_contacts = true;
+  bool cage = true;  // off: no ball–cage contacts (balls free to bunch), the cage stands still
+  // Off: each ball's centrifugal load m·v_t²/ρ is cancelled by an inward force, as in the
+  // quasi-static rigid-ring theory (which has none).
+  bool centrifugal = true;
 };
 
 // Load and speed applied to the shaft, as functions of time.

@@ -337,6 +337,18 @@ void RigidBearing::forces(const Law& law) {
       cage_torque_[c] -= cage_mass_ * g * pitch_radius_ * std::cos(cage_psi_[c]);
     shaft_fy_ -= shaft_mass_ * g;
   }
+  if (!config_.effects.centrifugal) {
+    // Per ball, not per contact: the inward force that cancels the orbit's centrifugal
+    // load, so the balls load the races as if they did not orbit.
+    for (int b = 0; b < Z; ++b) {
+      const double x = ball_x_[b], y = ball_y_[b];
+      const double rho2 = x * x + y * y;
+      const double vt = (x * ball_vy_[b] - y * ball_vx_[b]);       // ρ·v_t
+      const double scale = -ball_mass_ * vt * vt / (rho2 * rho2);  // −m·v_t²/ρ per unit ρ
+      ball_fx_[b] += scale * x;
+      ball_fy_[b] += scale * y;
+    }
+  }
   double shaft_torque = 0.0;
   if constexpr (kRecord) {
     micro_contacts_.clear();
@@ -440,7 +452,8 @@ void RigidBearing::forces(const Law& law) {
 
   // Ball–cage contacts: ball b sits between cage elements b−1 and b on the closed chain.
   const double rc = cage_radius_, R = pitch_radius_;
-  for (int b = 0; b < Z; ++b) {
+  const int cage_balls = config_.effects.cage ? Z : 0;
+  for (int b = 0; b < cage_balls; ++b) {
     for (int side = 0; side < 2; ++side) {
       const int c = side == 0 ? (b + Z - 1) % Z : b;
       const double cpsi = std::cos(cage_psi_[c]), spsi = std::sin(cage_psi_[c]);
@@ -514,7 +527,8 @@ double RigidBearing::potential_energy(const Law& law) const {
       }
     }
   }
-  for (int b = 0; b < geometry_.balls; ++b) {
+  const int cage_balls = config_.effects.cage ? geometry_.balls : 0;
+  for (int b = 0; b < cage_balls; ++b) {
     for (int side = 0; side < 2; ++side) {
       const int c = side == 0 ? (b + geometry_.balls - 1) % geometry_.balls : b;
       const double cx = pitch_radius_ * std::cos(cage_psi_[c]);

@@ -132,7 +132,7 @@ std::size_t RigidBearing::ode_prepare() {
       const double cy = pitch_radius_ * std::sin(cage_psi_[c]);
       const double gap =
           normalised_gap(ball_x_[b] - cx, ball_y_[b] - cy, ball_radius_ + cage_radius_);
-      cage_ode_index_[b][side] = (friction && gap < 0.0) ? next++ : -1;
+      cage_ode_index_[b][side] = (friction && config_.effects.cage && gap < 0.0) ? next++ : -1;
     }
   ode_size_ = std::size_t(next);
   return ode_size_;
@@ -199,8 +199,11 @@ void RigidBearing::ode_roots(double t, std::span<const double> y, std::span<doub
       const int c = side == 0 ? (b + Z - 1) % Z : b;
       const double cx = pitch_radius_ * std::cos(cage_psi_[c]);
       const double cy = pitch_radius_ * std::sin(cage_psi_[c]);
+      // Without the cage its contacts never change anything: a root that never comes.
       g[std::size_t(4 * Z + 2 * b + side)] =
-          normalised_gap(ball_x_[b] - cx, ball_y_[b] - cy, ball_radius_ + cage_radius_);
+          config_.effects.cage
+              ? normalised_gap(ball_x_[b] - cx, ball_y_[b] - cy, ball_radius_ + cage_radius_)
+              : 1.0;
     }
 }
 

@@ -236,9 +236,12 @@ RunPlan plan_run(const Scene& scene) {
   e.damping = scene.boolean("effects.damping");
   e.gravity = scene.boolean("effects.gravity");
   e.record_micro_contacts = scene.boolean("effects.micro_contacts");
+  e.cage = scene.boolean("effects.cage");
+  e.centrifugal = scene.boolean("effects.centrifugal");
   d.gravity = scene.number("effects.gravity_acceleration");
   plan.effects_on.push_back("contacts");
-  plan.effects_on.push_back("cage");
+  if (e.cage) plan.effects_on.push_back("cage");
+  if (e.centrifugal) plan.effects_on.push_back("centrifugal");
   if (e.friction) plan.effects_on.push_back("friction");
   if (e.damping) plan.effects_on.push_back("damping");
   if (e.gravity) plan.effects_on.push_back("gravity");

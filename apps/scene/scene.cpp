@@ -125,6 +125,11 @@ std::vector<KeySpec> make_keys() {
       {"effects.gravity", K::boolean, "false", "-", "Gravity along −y on balls, cage and shaft."},
       {"effects.micro_contacts", K::boolean, "true", "-",
        "Record the micro-contact list (ball, race, particle, normal load) at each output frame."},
+      {"effects.cage", K::boolean, "true", "-",
+       "Ball–cage contacts; off: the balls are free to bunch and the cage stands still."},
+      {"effects.centrifugal", K::boolean, "true", "-",
+       "The balls' centrifugal load on the outer race; off: cancelled by an inward force per "
+       "ball, as in the quasi-static rigid-ring theory."},
       {"effects.gravity_acceleration", K::number, "9.81", "m/s^2", "g, when gravity is on."},
       {"effects.electrical", K::boolean, "true", "-",
        "The electrical coupling: the bearing's resistance sampled at electrical.sample_rate."},

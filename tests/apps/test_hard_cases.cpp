@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -171,4 +172,14 @@ TEST(InitialState, EquilibriumStartCarriesTheLoadFromTheFirstFrame) {
   // the radial line, hence the 0.5 %.)
   EXPECT_NEAR(sum, 6000.0, 5e-3 * 6000.0);
   fs::remove_all(out);
+}
+
+// Without the cage nothing turns it: the cage stands still while the balls still carry Fr.
+TEST(Effects, WithoutTheCageTheBallsStillCarryTheLoad) {
+  const RunOutcome o = run(small({"effects.cage=false", "effects.electrical=false"}), "nocage");
+  ASSERT_EQ(o.status, "complete") << o.error;
+  EXPECT_EQ(o.summary["kinematics"]["cage_rad_s"].get<double>(), 0.0);
+  EXPECT_NEAR(vertical_sum(o.summary["load_distribution"]), 6000.0, 0.1 * 6000.0);
+  const auto& effects = o.summary["effects"];
+  EXPECT_EQ(std::find(effects.begin(), effects.end(), "cage"), effects.end());
 }

@@ -179,3 +179,27 @@ TEST(StaticSolver, KinsolEquilibriumMatchesRigidRingTheoryForBothLaws) {
     EXPECT_LT(std::hypot(bearing.shaft_force_x(), bearing.shaft_force_y()), 1e-3);
   }
 }
+
+// With effects.centrifugal off, a ball orbiting at speed v on radius ρ (touching nothing:
+// the bearing has clearance) feels the inward force m·v²/ρ that cancels its centrifugal
+// load; with it on, it feels nothing until a race stops it.
+TEST(RigidBearing, CentrifugalCancellationIsTheOrbitsInwardForce) {
+  for (bool centrifugal : {true, false}) {
+    auto config = static_config(ContactLawKind::linear, 1.0);
+    config.drive.load_y = 0.0;
+    config.geometry.clearance = 1e-3;
+    config.effects.centrifugal = centrifugal;
+    config.effects.cage = false;
+    const auto& g = config.geometry;
+    RigidBearing bearing(config, race_layer(g.effective_outer_race_radius(), 1.1e-4, true),
+                         race_layer(g.inner_race_radius, 1.1e-4, false, 0.3));
+    const double x = bearing.ball_x()[0], y = bearing.ball_y()[0];
+    const double rho = std::hypot(x, y), v = 6.0;  // [m/s] the orbit at 500 rad/s
+    bearing.set_ball_velocity(0, -v * y / rho, v * x / rho, 0.0);
+    bearing.compute_forces();
+    const double radial = (bearing.ball_force_x()[0] * x + bearing.ball_force_y()[0] * y) / rho;
+    const double expected = centrifugal ? 0.0 : -bearing.ball_mass() * v * v / rho;
+    EXPECT_NEAR(radial, expected, 1e-9 * bearing.ball_mass() * v * v / rho)
+        << "centrifugal " << centrifugal;
+  }
+}
