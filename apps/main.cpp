@@ -109,6 +109,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   study->add_option("--set", overrides, "Override a scene key")->take_all();
   study->add_flag("--quiet,-q", quiet, "No progress on stderr");
+  study->add_flag("--report", with_report,
+                  "Also draw DIR/study.png: error against wall time, the Pareto front marked");
 
   CLI::App* sweep = cli.add_subcommand(
       "sweep", "Run a scene once per value of the varied keys; tabulate the summaries");
@@ -186,7 +188,9 @@ int main(int argc, char** argv) {
       options.out_dir = out_dir;
       options.quiet = quiet;
       options.reference = reference;
-      return app::run_study(scene_path, overrides, variations, options);
+      const int code = app::run_study(scene_path, overrides, variations, options);
+      if (!with_report || code != 0) return code;
+      return app::make_report(out_dir, quiet);
     }
     if (*sweep) {
       std::vector<app::Variation> variations;

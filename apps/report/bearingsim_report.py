@@ -1703,6 +1703,21 @@ def report_sweep(folder: Path, log) -> tuple[Path, Figures, list]:
     return folder / "report.html", figs, failed
 
 
+def report_study(folder: Path, quiet: bool) -> int:
+    """A study folder: the error-against-time figure (study_plot.py) beside study.md."""
+    import_plotting()
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import study_plot  # noqa: E402 (beside this script)
+    try:
+        paths = study_plot.plot_study(folder, plt)
+    except (OSError, ValueError, KeyError) as e:
+        print(f"{PROG}: {folder}/study.json: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if not quiet:
+        print(f"{PROG}: wrote {', '.join(str(p) for p in paths)}")
+    return EXIT_OK
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
         prog=PROG, description="Figures (PNG, SVG) and a self-contained HTML report from the "
@@ -1717,6 +1732,8 @@ def main(argv=None) -> int:
         print(f"{PROG}: {folder}: no such folder", file=sys.stderr)
         return EXIT_BAD_INPUT
     is_sweep = (folder / "sweep.json").exists()
+    if (folder / "study.json").exists():
+        return report_study(folder, args.quiet)
     if not is_sweep and not any((folder / f).exists() for f in ("summary.json", "results.h5")):
         print(f"{PROG}: {folder}: not a bearingsim output folder (no summary.json, results.h5 "
               "or sweep.json)", file=sys.stderr)

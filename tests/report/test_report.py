@@ -192,7 +192,22 @@ def main():
         check("interrupted: the status block says the run is incomplete",
               re.search(r'class="status interrupted"[^<]*incomplete', html) is not None)
 
-    # 4. Bad input: exit code 2 and one line.
+    # 4. A study over the time step: study.png, and a Pareto flag no run contradicts.
+    study = tmp / "study"
+    rc, out, err, _ = run([str(cli), "study", "--quiet", "--vary", "time.dt=2e-8,5e-8",
+                           "--reference", "time.dt=1e-8", "--out", str(study), "--report", *SHORT])
+    if check("study: bearingsim study --report exits 0", rc == 0, err.strip()[-300:]):
+        check("study: study.png and study.svg", (study / "study.png").exists()
+              and (study / "study.svg").exists())
+        sys.path.insert(0, str(script.parent))
+        import study_plot
+        table = study_plot.load_study(study)
+        check("study: two runs, at least one on the Pareto front",
+              len(table["runs"]) == 2 and any(r["pareto"] for r in table["runs"]))
+        check("study: no run on the front is beaten on error and time",
+              study_plot.pareto_is_consistent(table))
+
+    # 5. Bad input: exit code 2 and one line.
     empty = tmp / "empty"
     empty.mkdir()
     rc, out, err, _ = report(script, empty)
