@@ -1,5 +1,6 @@
 #include "mechanics/integrator.hpp"
 
+#include <map>
 #include <stdexcept>
 
 namespace bearingsim::mechanics {
@@ -95,11 +96,29 @@ std::vector<std::pair<std::string, double>> CvodeIntegrator::counters() const {
           {"contact_events", double(contact_events_)}};
 }
 
+namespace {
+// The integrators by name, after LAMMPS's style registry: a new one is one line here.
+using IntegratorFactory = std::unique_ptr<Integrator> (*)(const IntegratorOptions&);
+const std::map<std::string, IntegratorFactory>& integrator_registry() {
+  static const std::map<std::string, IntegratorFactory> registry = {
+      {"verlet",
+       [](const IntegratorOptions&) -> std::unique_ptr<Integrator> {
+         return std::make_unique<VerletIntegrator>();
+       }},
+      {"cvode", [](const IntegratorOptions& o) -> std::unique_ptr<Integrator> {
+         return std::make_unique<CvodeIntegrator>(o.cvode);
+       }}};
+  return registry;
+}
+}  // namespace
+
 std::unique_ptr<Integrator> make_integrator(const std::string& name,
                                             const IntegratorOptions& options) {
-  if (name == "verlet") return std::make_unique<VerletIntegrator>();
-  if (name == "cvode") return std::make_unique<CvodeIntegrator>(options.cvode);
-  throw std::invalid_argument("unknown integrator '" + name + "' (known: verlet, cvode)");
+  const auto& registry = integrator_registry();
+  if (const auto it = registry.find(name); it != registry.end()) return it->second(options);
+  std::string known;
+  for (const auto& [n, f] : registry) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown integrator '" + name + "' (known: " + known + ")");
 }
 
 }  // namespace bearingsim::mechanics
