@@ -47,6 +47,7 @@ def plot_study(folder: Path, plt) -> list[Path]:
     else:
         ax.text(0.5, 0.5, "no complete run", transform=ax.transAxes, ha="center")
     ax.grid(True, which="both", alpha=0.3)
+    ax.margins(x=0.3)  # room for the labels right of the points
     fig.tight_layout()
     out = [folder / "study.png", folder / "study.svg"]
     for p in out:
