@@ -183,3 +183,22 @@ TEST(Effects, WithoutTheCageTheBallsStillCarryTheLoad) {
   const auto& effects = o.summary["effects"];
   EXPECT_EQ(std::find(effects.begin(), effects.end(), "cage"), effects.end());
 }
+
+// CVODE through the same hard cases, with the state looked at every 1e-6 s (8× the
+// explicit limit, which does not bind an adaptive integrator): chattering balls at
+// near-zero load (contacts closing and opening all the time), and ten times the load.
+TEST(HardCases, CvodeThroughChatterAndTenTimesTheLoad) {
+  for (const char* load : {"load.Fr=-1", "load.Fr=-60000"}) {
+    const RunOutcome o = run(
+        small({load, "time.integrator=\"cvode\"", "time.dt=1e-6", "electrical.sample_rate=20000"}),
+        "cvode");
+    ASSERT_EQ(o.status, "complete") << load << ": " << o.error;
+    expect_finite(o.summary);
+    EXPECT_GT(o.summary["time"]["contact_events"].get<double>(), 0.0) << load;
+    // At 60 kN the balls carry the load; at 1 N they chatter, and an instant's loads are
+    // impacts, not a balance (as in the Verlet case, only stability is asked there).
+    if (std::string(load) == "load.Fr=-60000") {
+      EXPECT_NEAR(vertical_sum(o.summary["load_distribution"]), 60000.0, 0.1 * 60000.0);
+    }
+  }
+}
