@@ -110,6 +110,8 @@ class BearingModel {
   virtual std::span<const double> ball_y() const = 0;
   virtual std::span<const double> ball_angle() const = 0;
   virtual std::span<const double> ball_spin() const = 0;
+  virtual std::span<const double> ball_vx() const = 0;  // centre velocity [m/s]
+  virtual std::span<const double> ball_vy() const = 0;
   virtual std::span<const double> cage_angle() const = 0;  // ψ on the pitch circle
   virtual std::span<const double> cage_speed() const = 0;  // [rad/s]
   virtual double mean_cage_speed() const = 0;

@@ -70,6 +70,8 @@ class RigidBearing final : public BearingModel, public OdeModel {
   std::span<const double> ball_y() const override { return ball_y_; }
   std::span<const double> ball_angle() const override { return ball_angle_; }
   std::span<const double> ball_spin() const override { return ball_w_; }
+  std::span<const double> ball_vx() const override { return ball_vx_; }  // centre velocity [m/s]
+  std::span<const double> ball_vy() const override { return ball_vy_; }
   std::span<const double> cage_angle() const override {
     return cage_psi_;
   }                                                                        // ψ on the pitch circle
