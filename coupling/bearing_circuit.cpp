@@ -36,8 +36,118 @@ BearingCircuit::BearingCircuit(int balls, std::unique_ptr<ConductionLaw> law,
                               "1 A into the inner ring, out of the outer ring: V(inner_ring) = R");
 }
 
+BearingCircuit::BearingCircuit(int balls, std::unique_ptr<ConductionLaw> law,
+                               std::unique_ptr<electrics::Backend> backend, SpotCalculator spots,
+                               FilmModel film)
+    : balls_(balls),
+      law_(std::move(law)),
+      backend_(std::move(backend)),
+      calculator_(std::move(spots)),
+      film_(std::move(film)) {
+  inner_ = network_.add_node("inner_ring");
+  constexpr double open = std::numeric_limits<double>::infinity();
+  film_resistor_.assign(2 * std::size_t(balls), 0);
+  film_capacitor_.assign(2 * std::size_t(balls), 0);
+  for (int k = 0; k < balls; ++k) {
+    const std::string ball = "ball" + std::to_string(k);
+    const auto node = network_.add_node(ball);
+    const std::size_t in = 2 * std::size_t(k) + mechanics::inner_race;
+    const std::size_t out = 2 * std::size_t(k) + mechanics::outer_race;
+    film_resistor_[in] = network_.add_resistor("inner_" + ball, inner_, node, open,
+                                               "ball " + std::to_string(k) + ": inner contact");
+    film_capacitor_[in] = network_.add_capacitor("c_inner_" + ball, inner_, node, 0.0,
+                                                 "ball " + std::to_string(k) + ": inner film");
+    film_resistor_[out] = network_.add_resistor("outer_" + ball, node, 0, open,
+                                                "ball " + std::to_string(k) + ": outer contact");
+    film_capacitor_[out] = network_.add_capacitor("c_outer_" + ball, node, 0, 0.0,
+                                                  "ball " + std::to_string(k) + ": outer film");
+  }
+  network_.add_current_source("probe", 0, inner_, 1.0, 1.0, 0.0,
+                              "1 A (DC and AC) into the inner ring: V(inner_ring) = R, Z");
+}
+
+ElectricalSample BearingCircuit::sample(std::span<const mechanics::MicroContact> contacts,
+                                        const BearingKinematics& kinematics, long long step,
+                                        double time) {
+  if (film_) return sample_film(contacts, kinematics, step, time);
+  return sample(contacts, step, time);
+}
+
+ElectricalSample BearingCircuit::sample_film(std::span<const mechanics::MicroContact> contacts,
+                                             const BearingKinematics& kinematics, long long step,
+                                             double time) {
+  constexpr double open = std::numeric_limits<double>::infinity();
+  const FilmModel& film = *film_;
+  ElectricalSample s;
+  s.step = step;
+  s.time = time;
+  s.lubricated = true;
+  calculator_.compute(contacts, balls_, spots_);
+  // A contact's load: the sum of its micro-contacts' normal forces.
+  contact_load_.assign(2 * std::size_t(balls_), 0.0);
+  for (const mechanics::MicroContact& c : contacts)
+    if (c.normal_force > 0.0 && c.ball >= 0 && c.ball < balls_)
+      contact_load_[2 * std::size_t(c.ball) + std::size_t(c.race)] += c.normal_force;
+  film_contacts_.resize(2 * std::size_t(balls_));
+  s.ball_resistance.assign(std::size_t(balls_), open);
+  s.lambda.assign(2 * std::size_t(balls_), std::numeric_limits<double>::quiet_NaN());
+  s.regime.assign(2 * std::size_t(balls_), -1);
+  for (int k = 0; k < balls_; ++k) {
+    double metal[2];
+    law_->contact_resistances(spots_[std::size_t(k)], metal[mechanics::inner_race],
+                              metal[mechanics::outer_race]);
+    const std::size_t in = 2 * std::size_t(k) + mechanics::inner_race;
+    const std::size_t out = 2 * std::size_t(k) + mechanics::outer_race;
+    // A ball conducts only through both its contacts: one unloaded, both are left open, so
+    // that its node does not hang on a single element.
+    const bool both = contact_load_[in] > 0.0 && contact_load_[out] > 0.0;
+    for (int race : {mechanics::outer_race, mechanics::inner_race}) {
+      const std::size_t i = 2 * std::size_t(k) + std::size_t(race);
+      const bool inner = race == mechanics::inner_race;
+      LubricatedContact& c = film_contacts_[i];
+      c = lubricated_contact(
+          film.settings, inner ? film.inner : film.outer,
+          inner ? film.settings.inner_race_roughness : film.settings.outer_race_roughness,
+          contact_load_[i], entrainment_speed(kinematics, k, race),
+          std::isfinite(metal[race]) ? 1.0 / metal[race] : 0.0);
+      if (contact_load_[i] > 0.0) {
+        s.lambda[i] = c.lambda;
+        s.regime[i] = int(c.regime);
+      }
+      const double g = both ? c.element.conductance : 0.0;
+      network_.set_value(film_resistor_[i], g > 0.0 ? 1.0 / g : open);
+      network_.set_value(film_capacitor_[i], both ? c.element.capacitance : 0.0);
+    }
+    if (both && film_contacts_[in].element.conductance > 0.0 &&
+        film_contacts_[out].element.conductance > 0.0)
+      s.ball_resistance[std::size_t(k)] = 1.0 / film_contacts_[in].element.conductance +
+                                          1.0 / film_contacts_[out].element.conductance;
+    if (both) ++s.conducting_balls;
+  }
+  if (s.conducting_balls == 0) {
+    s.resistance = open;
+    s.impedance = {open, 0.0};
+    return s;
+  }
+  const bool dc_path = std::any_of(s.ball_resistance.begin(), s.ball_resistance.end(),
+                                   [](double r) { return std::isfinite(r); });
+  if (dc_path) {
+    backend_->solve_dc_into(network_, solution_);
+    s.resistance = solution_.voltage(inner_);
+  } else {
+    s.resistance = open;
+  }
+  const double f = film.settings.measurement_frequency;
+  s.impedance = backend_->solve_ac(network_, f).voltage(inner_);
+  const std::complex<double> admittance = 1.0 / s.impedance;
+  s.capacitance = admittance.imag() / (2.0 * std::numbers::pi * f);
+  return s;
+}
+
 ElectricalSample BearingCircuit::sample(std::span<const mechanics::MicroContact> contacts,
                                         long long step, double time) {
+  if (film_)
+    throw std::logic_error("BearingCircuit: lubricated contacts need the bearing's kinematics");
   ElectricalSample s;
   s.step = step;
   s.time = time;

@@ -9,13 +9,16 @@
 #pragma once
 
 #include <cmath>
+#include <complex>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "coupling/conduction_law.hpp"
 #include "coupling/contact_spots.hpp"
+#include "coupling/lubrication.hpp"
 #include "electrics/backend.hpp"
 #include "electrics/network.hpp"
 
@@ -41,17 +44,45 @@ struct ElectricalSample {
   int conducting_balls = 0;
   std::vector<double> ball_resistance;  // [Ω] per ball, +inf when it does not conduct
   bool open() const { return !std::isfinite(resistance); }
+
+  // Lubricated contacts only (BearingCircuit with a FilmModel); empty or zero otherwise.
+  // `resistance` is then the DC resistance (capacitors open: the film's resistance in full
+  // film) and `impedance` the one at the measurement frequency, (+inf, 0) when open.
+  bool lubricated = false;
+  std::complex<double> impedance{0.0, 0.0};  // [Ω]
+  double capacitance = 0.0;  // [F] Im(1/Z)/ω: the bearing's capacitance at that frequency
+  // Per ball and race, index 2·ball + race (race 0 = outer, 1 = inner as in mechanics):
+  std::vector<double> lambda;  // Λ; NaN for an unloaded contact
+  std::vector<int> regime;     // Regime as an int; -1 for an unloaded (open) contact
+};
+
+// The lubricated contacts' model: the settings and the two races' contact geometry.
+struct FilmModel {
+  LubricationSettings settings;
+  ContactGeometry inner, outer;
 };
 
 class BearingCircuit {
  public:
+  // Dry contacts (the paper's): one element set per ball, as the conduction law builds it.
   BearingCircuit(int balls, std::unique_ptr<ConductionLaw> law,
                  std::unique_ptr<electrics::Backend> backend, SpotCalculator spots);
+  // Lubricated contacts: per ball a node between two contacts, each a resistor in parallel
+  // with a capacitor whose values follow the contact's regime (lubricated_contact); the law
+  // gives the metallic part (contact_resistances). The probe carries 1 A DC and 1 A AC.
+  BearingCircuit(int balls, std::unique_ptr<ConductionLaw> law,
+                 std::unique_ptr<electrics::Backend> backend, SpotCalculator spots, FilmModel film);
 
   // One sample from the micro-contacts of the current mechanical state. Backend failures
-  // throw electrics::BackendError naming the backend.
+  // throw electrics::BackendError naming the backend. Lubricated contacts need the
+  // kinematics (entrainment speeds); dry ones ignore them.
   ElectricalSample sample(std::span<const mechanics::MicroContact> contacts, long long step,
                           double time);
+  ElectricalSample sample(std::span<const mechanics::MicroContact> contacts,
+                          const BearingKinematics& kinematics, long long step, double time);
+  bool lubricated() const { return film_.has_value(); }
+  // The contacts of the last lubricated sample, index 2·ball + race.
+  const std::vector<LubricatedContact>& contacts() const { return film_contacts_; }
 
   const electrics::Network& network() const { return network_; }
   electrics::NodeId inner_node() const { return inner_; }
@@ -70,6 +101,14 @@ class BearingCircuit {
   electrics::NodeId inner_ = 0;
   std::vector<BallSpots> spots_;
   electrics::DcSolution solution_;  // of the last solve, its storage reused by the next
+  // Lubricated contacts: the model, per ball and race the resistor and capacitor indices
+  // (2·ball + race), the contacts of the last sample and the loads' work array.
+  std::optional<FilmModel> film_;
+  std::vector<std::size_t> film_resistor_, film_capacitor_;
+  std::vector<LubricatedContact> film_contacts_;
+  std::vector<double> contact_load_;
+  ElectricalSample sample_film(std::span<const mechanics::MicroContact> contacts,
+                               const BearingKinematics& kinematics, long long step, double time);
 };
 
 // One-sided amplitude spectrum of a uniformly sampled signal: mean removed, Hann window,

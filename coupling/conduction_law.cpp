@@ -45,6 +45,14 @@ class PaperLaw final : public ConductionLaw {
       net.set_value(elements_[k], r[k]);
     }
   }
+  // Eq. (9) is a property of the ball, not of its contacts: each contact is given half of it
+  // (assumption), so that in series they make the paper's ball resistance.
+  void contact_resistances(const BallSpots& spots, double& inner, double& outer) const override {
+    inner = outer = open;
+    if (!spots.touches_both()) return;
+    inner = outer = 0.5 * paper_resistance(numerator_, spots.inner_total(), spots.outer_total(),
+                                           p_.conductivity);
+  }
 
  private:
   ConductionParameters p_;
@@ -85,6 +93,10 @@ class HolmLaw final : public ConductionLaw {
       net.set_value(inner_elements_[k], ri);
       net.set_value(outer_elements_[k], ro);
     }
+  }
+  void contact_resistances(const BallSpots& spots, double& inner, double& outer) const override {
+    inner = holm_contact_resistance(spots.inner_areas, p_.conductivity);
+    outer = holm_contact_resistance(spots.outer_areas, p_.conductivity);
   }
 
  private:

@@ -30,6 +30,10 @@ class ConductionLaw {
   // Returns, per ball, its resistance between the races (+inf when open).
   virtual void update(electrics::Network& network, const std::vector<BallSpots>& spots,
                       std::vector<double>& ball_resistance) = 0;
+  // The metallic resistance of each of a ball's two contacts, as the law sees them, for a
+  // network that puts an element per contact (lubricated contacts, coupling/lubrication.hpp):
+  // +inf for a race without spots. In series they give the law's ball resistance.
+  virtual void contact_resistances(const BallSpots& spots, double& inner, double& outer) const = 0;
 };
 
 using ConductionLawFactory =

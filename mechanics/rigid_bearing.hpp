@@ -137,6 +137,8 @@ class RigidBearing {
   std::span<const double> ball_y() const { return ball_y_; }
   std::span<const double> ball_angle() const { return ball_angle_; }
   std::span<const double> ball_spin() const { return ball_w_; }
+  std::span<const double> ball_vx() const { return ball_vx_; }  // centre velocity [m/s]
+  std::span<const double> ball_vy() const { return ball_vy_; }
   std::span<const double> cage_angle() const { return cage_psi_; }  // ψ on the pitch circle
   std::span<const double> cage_speed() const { return cage_w_; }    // [rad/s]
   double mean_cage_speed() const;

@@ -1,0 +1,148 @@
+// Lubricated ball–race contacts (MODEL §6, "richer models"; the paper's future work): the
+// elastohydrodynamic film of each contact from its load and its entrainment speed, the film
+// parameter Λ, the lubrication regime, and the contact's electrical element for that regime.
+//
+// The 2D DEM has no groove: along rolling a contact's radius is the ball's against the
+// race's (R_x = r_b·R/(R ± r_b): + for the convex inner race, − for the concave outer one);
+// across it, the groove of a deep-groove bearing is taken from its conformity f (groove
+// radius f·2r_b, so R_y = r_b·f·2r_b/(f·2r_b − r_b)), a scene key (assumption: the
+// catalogue files carry no groove radius).
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mechanics/rigid_bearing.hpp"
+
+namespace bearingsim::coupling {
+
+// A lubricant at its operating temperature (data/lubricants/NAME.toml).
+struct Lubricant {
+  std::string name;
+  double viscosity = 0.0;            // η0 [Pa·s], dynamic, at atmospheric pressure
+  double pressure_viscosity = 0.0;   // α [1/Pa] (Barus: η = η0·e^(αp))
+  double relative_permittivity = 0;  // εr [-]
+  double resistivity = 0.0;          // [Ω·m]
+};
+
+// The principal radii of a ball–race contact and the materials' E' = 2/((1−ν1²)/E1 +
+// (1−ν2²)/E2) (Hamrock–Dowson's "effective elastic modulus", twice the E* of Hertz).
+struct ContactGeometry {
+  double radius_x = 0.0;  // R_x [m], along rolling
+  double radius_y = 0.0;  // R_y [m], across it
+  double modulus = 0.0;   // E' [Pa]
+};
+// +1 for the inner race (convex), −1 for the outer (concave): see the file comment.
+ContactGeometry race_contact_geometry(double ball_radius, double race_radius, int race_curvature,
+                                      double groove_conformity, double reduced_modulus_star);
+
+// Hertz's ellipse of a point contact, by Hamrock & Brewe's approximations (1983):
+// k = 1.0339·(R_y/R_x)^0.636, ℰ = 1.0003 + 0.5968·R_x/R_y, a = (6k²ℰQR/(πE'))^(1/3) across
+// rolling, b = (6ℰQR/(πkE'))^(1/3) along it, 1/R = 1/R_x + 1/R_y.
+struct HertzEllipse {
+  double ellipticity = 0.0;  // k = a/b
+  double semi_major = 0.0;   // a [m], across rolling
+  double semi_minor = 0.0;   // b [m], along rolling
+  double area() const;       // π·a·b [m²]
+};
+double ellipticity(const ContactGeometry& geometry);
+HertzEllipse hertz_ellipse(const ContactGeometry& geometry, double load);
+
+// Hamrock & Dowson (1977), dimensionless with R_x and E':
+//   U = η0·u/(E'·R_x), G = α·E', W = Q/(E'·R_x²), k = 1.0339·(R_y/R_x)^0.636,
+//   H_c   = 2.69·U^0.67·G^0.53·W^−0.067·(1 − 0.61·e^(−0.73k)),
+//   H_min = 3.63·U^0.68·G^0.49·W^−0.073·(1 − e^(−0.68k)),   h = H·R_x.
+struct FilmThickness {
+  double U = 0.0, G = 0.0, W = 0.0, k = 0.0;
+  double central = 0.0;  // h_c [m]
+  double minimum = 0.0;  // h_min [m]
+};
+// Zero film for a contact that does not move (u = 0); the load must be > 0.
+FilmThickness hamrock_dowson(const Lubricant& lubricant, const ContactGeometry& geometry,
+                             double load, double entrainment_speed);
+
+// Λ = h_min/√(σ_ball² + σ_race²) (composite RMS roughness).
+double film_parameter(double minimum_film, double ball_roughness, double race_roughness);
+
+enum class Regime { boundary = 0, mixed = 1, full_film = 2 };
+const char* to_string(Regime regime);
+
+// Λ below `boundary_below`: boundary; above `full_film_above`: full film; mixed between.
+// The defaults are the usual textbook bounds (Hamrock, Fundamentals of Fluid Film
+// Lubrication, ch. 23): Λ < 1 boundary, 1–3 mixed, > 3 full film.
+struct RegimeThresholds {
+  double boundary_below = 1.0;
+  double full_film_above = 3.0;
+};
+Regime lubrication_regime(double lambda, const RegimeThresholds& thresholds);
+
+// The fraction of a contact's load carried by asperities (assumption, not a contact
+// mechanics model such as Greenwood–Tripp): 1 in boundary contact, 0 in full film, and in
+// the mixed regime the smoothstep 1 − (3x² − 2x³), x = (Λ − Λ_b)/(Λ_f − Λ_b), which is
+// continuous with a continuous slope at both ends.
+double asperity_load_fraction(double lambda, const RegimeThresholds& thresholds);
+
+// The electrical element of one lubricated contact: a conductance in parallel with a
+// capacitance (zero when the contact is open).
+struct ContactAdmittance {
+  double conductance = 0.0;  // [S]
+  double capacitance = 0.0;  // [F]
+};
+
+struct LubricationSettings {
+  Lubricant lubricant;
+  double ball_roughness = 0.0, inner_race_roughness = 0.0, outer_race_roughness = 0.0;  // σ [m]
+  double groove_conformity = 0.52;  // f: groove radius / ball diameter
+  // The film's capacitance outside the Hertz zone, as a fraction of the Hertz zone's:
+  // C = (1 + factor)·ε0·εr·A/h_c. (Assumption. The flooded gap outside the ellipse, h_c plus
+  // the surfaces' parabolic separation beyond its edge, integrated numerically for the
+  // 6208's inner contact at 2.5 kN, gives 0.52, 0.67, 0.81 of the Hertz zone's capacitance
+  // with oil out to 2, 4, 8 semi-axes.)
+  double outer_zone_factor = 0.7;
+  RegimeThresholds thresholds;
+  double measurement_frequency = 1000.0;  // [Hz] of the impedance
+};
+
+// One contact's film state and element.
+struct LubricatedContact {
+  double load = 0.0;               // Q [N]
+  double entrainment_speed = 0.0;  // u [m/s]
+  FilmThickness film;
+  double lambda = 0.0;  // Λ; 0 for an unloaded (open) contact
+  Regime regime = Regime::boundary;
+  double asperity_fraction = 1.0;
+  double hertz_area = 0.0;  // [m²]
+  ContactAdmittance element;
+};
+
+// The contact's element in its regime from its metallic conductance (the conduction law's,
+// 0 when it has no spots): boundary, the metal only; full film, the film's capacitance
+// ε0·εr·A/h_c·(1 + outer zone factor) in parallel with its resistance ρ·h_c/A (Hertz zone);
+// mixed, the blend f·metal + (1 − f)·film by the asperity fraction f. An unloaded contact is
+// open (no element).
+LubricatedContact lubricated_contact(const LubricationSettings& settings,
+                                     const ContactGeometry& geometry, double race_roughness,
+                                     double load, double entrainment_speed,
+                                     double metallic_conductance);
+
+// --- entrainment speeds from the DEM state -------------------------------------------------
+
+// What the coupling reads of the mechanics for the film: the balls' centres, velocities and
+// spins, and the shaft's (inner race's) centre and speed; the outer race is fixed.
+struct BearingKinematics {
+  std::span<const double> ball_x, ball_y, ball_vx, ball_vy, ball_spin;
+  double shaft_x = 0.0, shaft_y = 0.0, shaft_speed = 0.0;
+  double inner_race_radius = 0.0, outer_race_radius = 0.0, ball_radius = 0.0;
+};
+BearingKinematics bearing_kinematics(const mechanics::RigidBearing& bearing);
+
+// Entrainment (rolling) speed u = ½|u_ball + u_race| of a ball on a race, the surface speeds
+// taken along the race at the nominal contact point (on the race, on the line from the
+// race's centre through the ball's) and relative to that point, which moves with the ball
+// round the bearing (in the world frame a ball rolling on the fixed outer race has zero
+// surface speed at its contact, yet the oil is entrained at the cage's speed). For pure
+// rolling this is (ω_shaft − ω_cage)·R_i on the inner race and ω_cage·R_o on the outer.
+double entrainment_speed(const BearingKinematics& kinematics, int ball, int race);
+
+}  // namespace bearingsim::coupling

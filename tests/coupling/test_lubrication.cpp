@@ -1,0 +1,237 @@
+// Lubricated contacts (coupling/lubrication.hpp): Hamrock–Dowson against a hand-computed
+// contact, the film's trends, the regimes, the entrainment speed of a rolling ball, and the
+// lubricated bearing network against its analytic impedance and ngspice.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "coupling/bearing_circuit.hpp"
+#include "coupling/lubrication.hpp"
+
+using namespace bearingsim;
+using namespace bearingsim::coupling;
+constexpr double pi = std::numbers::pi;
+
+namespace {
+
+mechanics::Material steel() {
+  return {"steel", 210e9, 0.3, 7800, 5.8e7};
+}
+
+// 6208 inner contact: r_b = 6.3 mm on R_i = 24 mm, groove conformity 0.52, steel on steel.
+ContactGeometry inner_6208() {
+  return race_contact_geometry(0.0063, 0.024, +1, 0.52, reduced_modulus(steel(), steel()));
+}
+ContactGeometry outer_6208() {
+  return race_contact_geometry(0.0063, 0.0366, -1, 0.52, reduced_modulus(steel(), steel()));
+}
+
+Lubricant oil(double viscosity = 0.05) {
+  return {"test oil", viscosity, 2e-8, 2.2, 1e10};
+}
+
+}  // namespace
+
+// By hand, 6208 inner contact, η0 = 0.05 Pa·s, α = 2e-8 1/Pa, u = 7 m/s, Q = 2500 N:
+//   R_x = 6.3·24/(24 + 6.3) mm = 4.990099 mm; groove 0.52·12.6 = 6.552 mm,
+//   R_y = 6.3·6.552/(6.552 − 6.3) mm = 163.80 mm;
+//   E' = 2/(2·(1 − 0.3²)/210 GPa) = 230.769 GPa;
+//   U = 0.05·7/(230.769e9·4.990099e-3) = 3.03935e-10;
+//   G = 2e-8·230.769e9 = 4615.38;  W = 2500/(230.769e9·(4.990099e-3)²) = 4.35055e-4;
+//   k = 1.0339·(163.80/4.990099)^0.636 = 9.52324;
+//   H_c = 2.69·U^0.67·G^0.53·W^−0.067·(1 − 0.61·e^(−0.73k)) = 1.66039e-4
+//     → h_c = H_c·R_x = 0.82855 µm;
+//   H_min = 3.63·U^0.68·G^0.49·W^−0.073·(1 − e^(−0.68k)) = 1.34393e-4 → h_min = 0.67063 µm.
+TEST(Lubrication, HamrockDowsonByHand) {
+  const ContactGeometry g = inner_6208();
+  EXPECT_NEAR(g.radius_x, 4.990099e-3, 1e-9);
+  EXPECT_NEAR(g.radius_y, 0.16380, 1e-5);
+  EXPECT_NEAR(g.modulus, 230.769e9, 1e6);
+  const FilmThickness f = hamrock_dowson(oil(), g, 2500.0, 7.0);
+  EXPECT_NEAR(f.U / 3.03935e-10, 1.0, 1e-5);
+  EXPECT_NEAR(f.G / 4615.38, 1.0, 1e-5);
+  EXPECT_NEAR(f.W / 4.35055e-4, 1.0, 1e-5);
+  EXPECT_NEAR(f.k / 9.52324, 1.0, 1e-5);
+  EXPECT_NEAR(f.central / 0.82855e-6, 1.0, 0.01);
+  EXPECT_NEAR(f.minimum / 0.67063e-6, 1.0, 0.01);
+}
+
+// Hamrock & Brewe's ellipse for the same contact, by hand: ℰ = 1.0003 + 0.5968·R_x/R_y =
+// 1.018481, R = 4.842572 mm, a = (6k²ℰQR/(πE'))^(1/3) = 2.09952 mm,
+// b = (6ℰQR/(πkE'))^(1/3) = 0.220463 mm, A = πab = 1.454141 mm².
+TEST(Lubrication, HertzEllipseByHand) {
+  const HertzEllipse e = hertz_ellipse(inner_6208(), 2500.0);
+  EXPECT_NEAR(e.semi_major / 2.09952e-3, 1.0, 1e-5);
+  EXPECT_NEAR(e.semi_minor / 0.220463e-3, 1.0, 1e-5);
+  EXPECT_NEAR(e.area() / 1.454141e-6, 1.0, 1e-5);
+}
+
+TEST(Lubrication, FilmThickensWithSpeedAndViscosityNotWithLoad) {
+  const ContactGeometry g = inner_6208();
+  const double h = hamrock_dowson(oil(), g, 2500.0, 7.0).central;
+  // Speed and viscosity enter through U only: h ∝ U^0.67.
+  EXPECT_NEAR(hamrock_dowson(oil(), g, 2500.0, 14.0).central / h, std::pow(2.0, 0.67), 1e-12);
+  EXPECT_NEAR(hamrock_dowson(oil(0.1), g, 2500.0, 7.0).central / h, std::pow(2.0, 0.67), 1e-12);
+  // Four times the load: h ∝ W^−0.067, 9 % thinner only.
+  const double ratio = hamrock_dowson(oil(), g, 10000.0, 7.0).central / h;
+  EXPECT_NEAR(ratio, std::pow(4.0, -0.067), 1e-12);
+  EXPECT_GT(ratio, 0.9);
+  EXPECT_LT(ratio, 1.0);
+  // No motion, no film.
+  EXPECT_EQ(hamrock_dowson(oil(), g, 2500.0, 0.0).central, 0.0);
+}
+
+TEST(Lubrication, RegimesAndAsperityFraction) {
+  const RegimeThresholds t;
+  EXPECT_EQ(lubrication_regime(0.5, t), Regime::boundary);
+  EXPECT_EQ(lubrication_regime(2.0, t), Regime::mixed);
+  EXPECT_EQ(lubrication_regime(6.0, t), Regime::full_film);
+  EXPECT_EQ(asperity_load_fraction(0.5, t), 1.0);
+  EXPECT_EQ(asperity_load_fraction(2.0, t), 0.5);
+  EXPECT_EQ(asperity_load_fraction(4.0, t), 0.0);
+  // Continuous at both thresholds and decreasing between them.
+  EXPECT_NEAR(asperity_load_fraction(1.0 + 1e-9, t), 1.0, 1e-12);
+  EXPECT_NEAR(asperity_load_fraction(3.0 - 1e-9, t), 0.0, 1e-12);
+  for (double l = 1.0; l < 3.0; l += 0.1)
+    EXPECT_GE(asperity_load_fraction(l, t), asperity_load_fraction(l + 0.1, t));
+  EXPECT_DOUBLE_EQ(film_parameter(0.3e-6, 0.03e-6, 0.04e-6), 6.0);
+}
+
+// A ball in pure rolling: the cage at ω_c = ω·R_i/(2R_p), the ball spinning at
+// −ω_c·R_p/r_b (it does not slip on the fixed outer race). The oil is entrained at
+// ω_c·R_o = (ω − ω_c)·R_i on both races.
+TEST(Lubrication, EntrainmentSpeedOfARollingBall) {
+  const double Ri = 0.024, Ro = 0.0366, rb = 0.0063, Rp = 0.5 * (Ri + Ro), w = 500.0;
+  const double wc = w * Ri / (2 * Rp);
+  const double psi = 0.3;  // anywhere round the bearing
+  const std::vector<double> x = {Rp * std::cos(psi)}, y = {Rp * std::sin(psi)};
+  const std::vector<double> vx = {-wc * Rp * std::sin(psi)}, vy = {wc * Rp * std::cos(psi)};
+  const std::vector<double> spin = {-wc * Rp / rb};
+  const BearingKinematics k{x, y, vx, vy, spin, 0.0, 0.0, w, Ri, Ro, rb};
+  EXPECT_NEAR(entrainment_speed(k, 0, mechanics::outer_race), wc * Ro, 1e-12);
+  EXPECT_NEAR(entrainment_speed(k, 0, mechanics::inner_race), (w - wc) * Ri, 1e-12);
+  EXPECT_NEAR(wc * Ro, 7.2475, 1e-3);  // the 6208 at 500 rad/s: 7.25 m/s
+}
+
+namespace {
+
+// One ball (ball 0) of a 9-ball bearing, loaded on both races, rolling at shaft speed w.
+struct OneBall {
+  double w;
+  std::vector<double> x, y, vx, vy, spin;
+  OneBall(double shaft_speed) : w(shaft_speed) {
+    const double Ri = 0.024, Ro = 0.0366, rb = 0.0063, Rp = 0.5 * (Ri + Ro);
+    const double wc = w * Ri / (2 * Rp);
+    x.assign(9, 0.0);
+    y.assign(9, 0.0);
+    vx.assign(9, 0.0);
+    vy.assign(9, 0.0);
+    spin.assign(9, 0.0);
+    for (int b = 0; b < 9; ++b) {
+      const double psi = -pi / 2 + 2 * pi * b / 9;
+      x[b] = Rp * std::cos(psi);
+      y[b] = Rp * std::sin(psi);
+      vx[b] = -wc * Rp * std::sin(psi);
+      vy[b] = wc * Rp * std::cos(psi);
+      spin[b] = -wc * Rp / rb;
+    }
+  }
+  BearingKinematics kinematics() const {
+    return {x, y, vx, vy, spin, 0.0, 0.0, w, 0.024, 0.0366, 0.0063};
+  }
+};
+
+FilmModel film_model(const Lubricant& lubricant) {
+  FilmModel m;
+  m.settings.lubricant = lubricant;
+  m.settings.ball_roughness = 0.05e-6;
+  m.settings.inner_race_roughness = m.settings.outer_race_roughness = 0.1e-6;
+  m.settings.measurement_frequency = 1000.0;
+  m.inner = inner_6208();
+  m.outer = outer_6208();
+  return m;
+}
+
+BearingCircuit film_circuit(const std::string& backend, const Lubricant& lubricant) {
+  static const std::vector<double> radii(100, 1e-4);
+  return BearingCircuit(
+      9, make_conduction_law("paper", {5.8e7, 0.0063, pi}), electrics::make_backend(backend),
+      SpotCalculator(0.0063, steel(), steel(), radii, radii), film_model(lubricant));
+}
+
+using MC = mechanics::MicroContact;
+// Ball 0: 2500 N on the inner race (two spots), 2500 N on the outer (two spots).
+const std::vector<MC> kContacts = {
+    {0, 1, 3, 1500.0}, {0, 1, 4, 1000.0}, {0, 0, 7, 1200.0}, {0, 0, 8, 1300.0}};
+
+}  // namespace
+
+// Full film at 500 rad/s: the ball is two film capacitors (each in parallel with the oil's
+// resistance) in series, computed here from the contacts' own film and Hertz area.
+TEST(LubricatedCircuit, FullFilmIsTwoFilmCapacitorsInSeries) {
+  BearingCircuit c = film_circuit("native", oil());
+  const OneBall ball(500.0);
+  const ElectricalSample s = c.sample(kContacts, ball.kinematics(), 0, 0.0);
+  ASSERT_TRUE(s.lubricated);
+  EXPECT_EQ(s.conducting_balls, 1);
+  const double omega = 2 * pi * 1000.0;
+  std::complex<double> z = 0.0;
+  for (int race : {0, 1}) {
+    const ContactGeometry g = race == 1 ? inner_6208() : outer_6208();
+    const double u =
+        race == 1 ? ball.w * 0.024 * (1 - 0.024 / 0.0606) : ball.w * 0.024 / 0.0606 * 0.0366;
+    const double hc = hamrock_dowson(oil(), g, 2500.0, u).central;
+    const double area = hertz_ellipse(g, 2500.0).area();
+    const double C = 1.7 * 8.8541878128e-12 * 2.2 * area / hc, G = area / (1e10 * hc);
+    z += 1.0 / std::complex<double>(G, omega * C);
+    EXPECT_EQ(s.regime[race], int(Regime::full_film));
+    EXPECT_GT(s.lambda[race], 3.0);
+    EXPECT_NEAR(c.contacts()[race].entrainment_speed / u, 1.0, 1e-9);
+  }
+  EXPECT_NEAR(std::abs(s.impedance) / std::abs(z), 1.0, 1e-9);
+  EXPECT_NEAR(std::arg(s.impedance), std::arg(z), 1e-9);
+  EXPECT_NEAR(std::arg(s.impedance), -pi / 2, 1e-3);  // a capacitor, nearly
+  // Tens of picofarads for one ball; the rest of the bearing is open.
+  EXPECT_GT(s.capacitance, 10e-12);
+  EXPECT_LT(s.capacitance, 100e-12);
+  EXPECT_TRUE(std::isnan(s.lambda[2]));
+  EXPECT_EQ(s.regime[2], -1);
+}
+
+// At 5 rad/s the film is thinner than the roughness: boundary contact, the paper's metallic
+// resistance and no capacitance.
+TEST(LubricatedCircuit, BoundaryAtLowSpeedIsThePapersResistance) {
+  BearingCircuit film = film_circuit("native", oil());
+  const ElectricalSample s = film.sample(kContacts, OneBall(5.0).kinematics(), 0, 0.0);
+  EXPECT_EQ(s.regime[0], int(Regime::boundary));
+  EXPECT_EQ(s.regime[1], int(Regime::boundary));
+  EXPECT_LT(s.lambda[1], 1.0);
+  BearingCircuit dry(9, make_conduction_law("paper", {5.8e7, 0.0063, pi}),
+                     electrics::make_backend("native"),
+                     SpotCalculator(0.0063, steel(), steel(), std::vector<double>(100, 1e-4),
+                                    std::vector<double>(100, 1e-4)));
+  const double R = dry.sample(kContacts, 0, 0.0).resistance;
+  EXPECT_NEAR(s.resistance / R, 1.0, 1e-12);
+  EXPECT_NEAR(s.impedance.real() / R, 1.0, 1e-12);
+  EXPECT_NEAR(s.impedance.imag(), 0.0, 1e-12 * R);
+}
+
+// The same lubricated network, native against ngspice: 1e-6 on |Z| and phase, in full
+// film, in the mixed regime and in boundary contact.
+TEST(LubricatedCircuit, NativeAndNgspiceAgreeOnTheImpedance) {
+  for (double w : {500.0, 60.0, 5.0}) {
+    BearingCircuit native = film_circuit("native", oil());
+    BearingCircuit ngspice = film_circuit("ngspice", oil());
+    const OneBall ball(w);
+    std::vector<MC> contacts = kContacts;
+    contacts.push_back({3, 1, 10, 800.0});
+    contacts.push_back({3, 0, 11, 700.0});
+    const ElectricalSample a = native.sample(contacts, ball.kinematics(), 0, 0.0);
+    const ElectricalSample b = ngspice.sample(contacts, ball.kinematics(), 0, 0.0);
+    EXPECT_NEAR(std::abs(b.impedance) / std::abs(a.impedance), 1.0, 1e-6) << w;
+    EXPECT_NEAR(std::arg(b.impedance), std::arg(a.impedance), 1e-6) << w;
+    EXPECT_NEAR(b.resistance / a.resistance, 1.0, 1e-6) << w;
+  }
+}
