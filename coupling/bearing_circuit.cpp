@@ -166,6 +166,9 @@ ElectricalSample BearingCircuit::sample(std::span<const mechanics::MicroContact>
 }
 
 std::string BearingCircuit::netlist(const std::string& title) const {
+  if (film_)
+    return electrics::write_impedance_netlist(network_, inner_, 0,
+                                              film_->settings.measurement_frequency, title);
   return electrics::write_resistance_netlist(network_, inner_, 0, title);
 }
 

@@ -3,6 +3,7 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <set>
 #include <stdexcept>
 
@@ -168,6 +169,42 @@ std::string write_resistance_netlist(const Network& network, NodeId a, NodeId b,
   }
   return write_netlist(
       with_floating_ties(probe.network, find_floating(probe.network, Analysis::dc)), options);
+}
+
+std::string write_impedance_netlist(const Network& network, NodeId a, NodeId b, double frequency_hz,
+                                    const std::string& title) {
+  if (!std::isfinite(frequency_hz) || frequency_hz <= 0.0)
+    throw std::invalid_argument("electrics: an impedance netlist needs a frequency > 0 Hz");
+  ResistanceProbe probe = make_resistance_probe(network, a, b, Analysis::ac);
+  const std::string pair = network.node_name(a) + " and " + network.node_name(b);
+  NetlistOptions options;
+  options.title = title;
+  // Parts held only by capacitors float at DC: no operating point before the AC analysis.
+  options.cards.push_back(".option noopac");
+  if (!probe.connected) {
+    probe.network.set_ac(probe.source, 0.0, 0.0);
+    options.control = {"echo \"impedance between " + one_line(pair) +
+                       ": infinite (no conducting path)\""};
+  } else {
+    const SpiceNames names = spice_names(probe.network);
+    auto voltage = [&](NodeId node) { return "v(" + names.nodes[node] + ")"; };
+    std::string expression = a == kGround ? "" : voltage(a);
+    if (b != kGround) {
+      expression += a == kGround ? "-" : " - ";
+      expression += voltage(b);
+    }
+    const std::string f = spice_number(frequency_hz);
+    options.control = {"ac lin 1 " + f + " " + f,
+                       "option numdgt=15",
+                       "echo \"impedance between " + one_line(pair) + " at " + f +
+                           " Hz: |Z| in ohm, phase in degrees:\"",
+                       "let z = " + expression,
+                       "let z_magnitude = mag(z)",
+                       "let z_phase_deg = 180/pi*ph(z)",
+                       "print z_magnitude z_phase_deg"};
+  }
+  return write_netlist(
+      with_floating_ties(probe.network, find_floating(probe.network, Analysis::ac)), options);
 }
 
 }  // namespace bearingsim::electrics

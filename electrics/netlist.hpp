@@ -42,5 +42,9 @@ std::string write_netlist(const Network& network, const NetlistOptions& options 
 // prints that the resistance is infinite instead.
 std::string write_resistance_netlist(const Network& network, NodeId a, NodeId b,
                                      const std::string& title = "bearingsim resistance probe");
+// The same for the impedance between a and b at a frequency (capacitors included): an `ac`
+// analysis at that one frequency, printing |Z| in ohm and its phase in degrees.
+std::string write_impedance_netlist(const Network& network, NodeId a, NodeId b, double frequency_hz,
+                                    const std::string& title = "bearingsim impedance probe");
 
 }  // namespace bearingsim::electrics

@@ -112,6 +112,87 @@ json theory_json(const RigidBearing& bearing, const RunPlan& plan) {
   return j;
 }
 
+// The lubricated samples, for the summary's film statistics over the statistics window.
+struct FilmRecord {
+  struct Entry {
+    double time, magnitude, phase_deg, capacitance;
+    std::vector<double> lambda, central_film;  // per contact (2·ball + race); NaN: unloaded
+    std::vector<int> regime;
+  };
+  std::vector<Entry> entries;
+
+  void add(const coupling::ElectricalSample& s, double t,
+           const std::vector<coupling::LubricatedContact>& contacts) {
+    Entry e{t,
+            std::abs(s.impedance),
+            std::arg(s.impedance) * 180.0 / pi,
+            s.capacitance,
+            s.lambda,
+            {},
+            s.regime};
+    for (std::size_t i = 0; i < contacts.size(); ++i)
+      e.central_film.push_back(s.regime[i] >= 0 ? contacts[i].film.central
+                                                : std::numeric_limits<double>::quiet_NaN());
+    entries.push_back(std::move(e));
+  }
+
+  json summary(double from, int balls) const {
+    RunningStats magnitude, phase, capacitance, lambda, film;
+    int counts[3] = {0, 0, 0}, unloaded = 0;
+    const std::size_t contacts = 2 * std::size_t(balls);
+    std::vector<RunningStats> per_contact(contacts);
+    for (const Entry& e : entries) {
+      if (e.time < from) continue;
+      if (std::isfinite(e.magnitude)) {
+        magnitude.add(e.magnitude);
+        phase.add(e.phase_deg);
+        capacitance.add(e.capacitance);
+      }
+      for (std::size_t i = 0; i < contacts; ++i) {
+        if (e.regime[i] < 0) {
+          ++unloaded;
+          continue;
+        }
+        ++counts[e.regime[i]];
+        lambda.add(e.lambda[i]);
+        per_contact[i].add(e.lambda[i]);
+        if (e.central_film[i] > 0.0) film.add(e.central_film[i]);
+      }
+    }
+    auto mean_or_null = [](const RunningStats& r) {
+      return r.count ? json(r.mean()) : json(nullptr);
+    };
+    json per_ball = json::array();
+    for (int b = 0; b < balls; ++b)
+      per_ball.push_back(json::array({mean_or_null(per_contact[2 * b + mechanics::outer_race]),
+                                      mean_or_null(per_contact[2 * b + mechanics::inner_race])}));
+    const int loaded = counts[0] + counts[1] + counts[2];
+    const char* names[3] = {"boundary", "mixed", "full_film"};
+    json regime = nullptr;
+    if (loaded > 0) regime = names[std::max_element(counts, counts + 3) - counts];
+    return {{"impedance_ohm", mean_or_null(magnitude)},
+            {"impedance_min_ohm", magnitude.count ? json(magnitude.min) : json(nullptr)},
+            {"impedance_max_ohm", magnitude.count ? json(magnitude.max) : json(nullptr)},
+            {"phase_deg", mean_or_null(phase)},
+            {"capacitance_F", mean_or_null(capacitance)},
+            {"regime", regime},
+            {"regime_counts",
+             {{"boundary", counts[0]},
+              {"mixed", counts[1]},
+              {"full_film", counts[2]},
+              {"unloaded", unloaded}}},
+            {"lambda",
+             {{"mean", mean_or_null(lambda)},
+              {"min", lambda.count ? json(lambda.min) : json(nullptr)},
+              {"max", lambda.count ? json(lambda.max) : json(nullptr)}}},
+            {"lambda_per_ball", per_ball},
+            {"film_central_m",
+             {{"mean", mean_or_null(film)},
+              {"min", film.count ? json(film.min) : json(nullptr)},
+              {"max", film.count ? json(film.max) : json(nullptr)}}}};
+  }
+};
+
 std::string rate_text(double element_steps_per_s) {
   std::ostringstream os;
   os.precision(3);
@@ -196,12 +277,27 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
     }
     coupling::ConductionParameters parameters{el.conductivity, plan.bearing.geometry.ball_radius,
                                               el.spot_angle};
-    circuit = std::make_unique<coupling::BearingCircuit>(
-        bearing.balls(), coupling::make_conduction_law(el.model, parameters), std::move(backend),
-        coupling::SpotCalculator(plan.bearing.geometry.ball_radius, plan.bearing.ball_material,
-                                 plan.bearing.ring_material,
-                                 bearing.ring_packing(mechanics::outer_race).radius,
-                                 bearing.ring_packing(mechanics::inner_race).radius));
+    coupling::SpotCalculator spots(plan.bearing.geometry.ball_radius, plan.bearing.ball_material,
+                                   plan.bearing.ring_material,
+                                   bearing.ring_packing(mechanics::outer_race).radius,
+                                   bearing.ring_packing(mechanics::inner_race).radius);
+    auto law = coupling::make_conduction_law(el.model, parameters);
+    if (el.lubricated) {
+      const auto& g = plan.bearing.geometry;
+      const double modulus =
+          coupling::reduced_modulus(plan.bearing.ball_material, plan.bearing.ring_material);
+      coupling::FilmModel film{
+          el.lubrication,
+          coupling::race_contact_geometry(g.ball_radius, g.inner_race_radius, +1,
+                                          el.lubrication.groove_conformity, modulus),
+          coupling::race_contact_geometry(g.ball_radius, g.effective_outer_race_radius(), -1,
+                                          el.lubrication.groove_conformity, modulus)};
+      circuit = std::make_unique<coupling::BearingCircuit>(
+          bearing.balls(), std::move(law), std::move(backend), std::move(spots), std::move(film));
+    } else {
+      circuit = std::make_unique<coupling::BearingCircuit>(bearing.balls(), std::move(law),
+                                                           std::move(backend), std::move(spots));
+    }
     clock.emplace(el.sample_rate, plan.dt);
   }
 
@@ -259,6 +355,8 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   file.set_attribute("/observables/ball_load", "meaning",
                      "radial load Q of each ball from the outer race [N]");
   std::optional<output::TimeSeries> resistance_series, ball_resistance_series, conducting_series;
+  std::optional<output::TimeSeries> impedance_series, capacitance_series, lambda_series,
+      regime_series;
   if (circuit) {
     const output::SeriesOptions sample_options{std::size_t(std::max(64, plan.output.flush_frames)),
                                                0};
@@ -273,6 +371,32 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
     file.set_attribute("/observables/resistance", "sample_rate_hz", plan.electrical.sample_rate);
     file.set_attribute("/observables/resistance", "model", plan.electrical.model);
     file.set_attribute("/observables/resistance", "backend", plan.electrical.backend);
+    if (plan.electrical.lubricated) {
+      impedance_series = file.create_time_series("/observables/impedance", {2},
+                                                 output::DType::float64, sample_options);
+      capacitance_series = file.create_time_series("/observables/capacitance", {},
+                                                   output::DType::float64, sample_options);
+      lambda_series = file.create_time_series("/observables/lambda", {z, 2}, output::DType::float64,
+                                              sample_options);
+      regime_series = file.create_time_series("/observables/regime", {z, 2}, output::DType::int64,
+                                              sample_options);
+      file.set_attribute("/observables/resistance", "meaning",
+                         "DC resistance between the rings (capacitors open: in full film the "
+                         "oil's) [ohm]; inf = open");
+      file.set_attribute("/observables/impedance", "columns", "|Z| [ohm], phase [deg]");
+      file.set_attribute("/observables/impedance", "frequency_hz",
+                         plan.electrical.lubrication.measurement_frequency);
+      file.set_attribute("/observables/capacitance", "meaning",
+                         "Im(1/Z)/omega at the measurement frequency [F]");
+      file.set_attribute("/observables/lambda", "meaning",
+                         "film parameter of each ball's contact, columns race 0 = outer, 1 = "
+                         "inner; nan = unloaded");
+      file.set_attribute("/observables/regime", "meaning",
+                         "0 = boundary, 1 = mixed, 2 = full film, -1 = unloaded; columns race 0 = "
+                         "outer, 1 = inner");
+      file.set_attribute("/observables/impedance", "lubricant",
+                         plan.electrical.lubrication.lubricant.name);
+    }
   }
   if (options.netlists_dir) std::filesystem::create_directories(*options.netlists_dir);
   std::optional<output::FrameTable> contacts_table;
@@ -356,9 +480,22 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
 
   std::vector<double> sample_times, sample_resistance, sample_conducting;
   long long sample_index = 0;
+  FilmRecord film_record;
   auto take_sample = [&](long long step) {
     const double t = bearing.time();
-    const coupling::ElectricalSample s = circuit->sample(bearing.micro_contacts(), step, t);
+    const coupling::ElectricalSample s =
+        circuit->lubricated() ? circuit->sample(bearing.micro_contacts(),
+                                                coupling::bearing_kinematics(bearing), step, t)
+                              : circuit->sample(bearing.micro_contacts(), step, t);
+    if (s.lubricated) {
+      const double zp[2] = {std::abs(s.impedance), std::arg(s.impedance) * 180.0 / pi};
+      impedance_series->append(step, t, zp);
+      capacitance_series->append(step, t, &s.capacitance);
+      lambda_series->append(step, t, s.lambda.data());
+      const std::vector<std::int64_t> regime(s.regime.begin(), s.regime.end());
+      regime_series->append(step, t, regime.data());
+      film_record.add(s, t, circuit->contacts());
+    }
     resistance_series->append(step, t, &s.resistance);
     ball_resistance_series->append(step, t, s.ball_resistance.data());
     const double conducting = s.conducting_balls;
@@ -584,6 +721,12 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
                                                         el.sample_rate / double(window.size()));
     } else {
       e["spectrum_peaks_hz"] = json::array();
+    }
+    e["lubrication"] = el.lubricated ? "film" : "dry";
+    if (el.lubricated) {
+      e["lubricant"] = el.lubrication.lubricant.name;
+      e["measurement_frequency_hz"] = el.lubrication.measurement_frequency;
+      e.update(film_record.summary(el.statistics_from - 0.5 * plan.dt, Z));
     }
     summary["electrical"] = e;
     if (options.final_netlist && !sample_times.empty()) {

@@ -67,6 +67,48 @@ void require(bool ok, const std::string& key, const std::string& problem, double
   if (!ok) throw SceneError(key + ": " + problem + " (got " + num(value) + ")");
 }
 
+// The lubricant (catalogue values, overridden key by key) and the film's settings.
+void read_lubrication(const Scene& scene, coupling::LubricationSettings& s) {
+  const std::string name = scene.string("lubrication.lubricant");
+  const std::vector<std::string> fields = {"viscosity", "pressure_viscosity",
+                                           "relative_permittivity", "resistivity"};
+  std::vector<std::string> allowed = fields;
+  allowed.push_back("description");
+  const toml::table t = read_catalogue("lubricants", name, "lubrication.lubricant", allowed);
+  const std::string file = "data/lubricants/" + name + ".toml";
+  auto value = [&](const std::string& field) {
+    const std::string key = "lubrication." + field;
+    const double v = scene.is_set(key) ? scene.number(key) : catalogue_number(t, field, file);
+    require(std::isfinite(v) && v > 0.0, key, "must be positive", v);
+    return v;
+  };
+  s.lubricant.name = name;
+  s.lubricant.viscosity = value("viscosity");
+  s.lubricant.pressure_viscosity = value("pressure_viscosity");
+  s.lubricant.relative_permittivity = value("relative_permittivity");
+  s.lubricant.resistivity = value("resistivity");
+  auto positive = [&](const std::string& key) {
+    const double v = scene.number(key);
+    require(std::isfinite(v) && v > 0.0, key, "must be positive", v);
+    return v;
+  };
+  s.ball_roughness = positive("lubrication.ball_roughness");
+  s.inner_race_roughness = positive("lubrication.inner_race_roughness");
+  s.outer_race_roughness = positive("lubrication.outer_race_roughness");
+  s.groove_conformity = scene.number("lubrication.groove_conformity");
+  require(s.groove_conformity > 0.5 && s.groove_conformity < 1.0, "lubrication.groove_conformity",
+          "must be in (0.5, 1)", s.groove_conformity);
+  s.outer_zone_factor = scene.number("lubrication.outer_zone_factor");
+  require(s.outer_zone_factor >= 0.0, "lubrication.outer_zone_factor", "must be >= 0",
+          s.outer_zone_factor);
+  s.thresholds.boundary_below = positive("lubrication.boundary_lambda");
+  s.thresholds.full_film_above = scene.number("lubrication.full_film_lambda");
+  require(s.thresholds.full_film_above > s.thresholds.boundary_below,
+          "lubrication.full_film_lambda", "must be above lubrication.boundary_lambda",
+          s.thresholds.full_film_above);
+  s.measurement_frequency = positive("electrical.measurement_frequency");
+}
+
 }  // namespace
 
 RunPlan plan_run(const Scene& scene) {
@@ -253,6 +295,8 @@ RunPlan plan_run(const Scene& scene) {
   require(std::cos(el.spot_angle) < 1.0 - 1e-12, "electrical.spot_angle",
           "must not be 0 (the spots would coincide)", scene.number("electrical.spot_angle"));
   require(el.spectrum_peaks >= 0, "electrical.spectrum_peaks", "must be >= 0", el.spectrum_peaks);
+  el.lubricated = scene.string("lubrication.model") == "film";
+  if (el.lubricated) read_lubrication(scene, el.lubrication);
   if (el.enabled) {
     plan.effects_on.push_back("electrical");
     require(1.0 / el.sample_rate >= plan.dt, "electrical.sample_rate",

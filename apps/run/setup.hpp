@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "coupling/lubrication.hpp"
 #include "mechanics/packing.hpp"
 #include "mechanics/rigid_bearing.hpp"
 #include "scene/scene.hpp"
@@ -30,6 +31,9 @@ struct ElectricalPlan {
   int spectrum_peaks = 5;
   double statistics_from = 0.0;                    // [s], resolved (never negative)
   double netlists_from = 0.0, netlists_to = 1e30;  // [s]
+  // lubrication.model = "film": the lubricated contacts (measurement frequency included).
+  bool lubricated = false;
+  coupling::LubricationSettings lubrication;
 };
 
 struct RunPlan {

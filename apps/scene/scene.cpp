@@ -134,10 +134,50 @@ std::vector<KeySpec> make_keys() {
       {"electrical.statistics_from", K::number, "-1.0", "s",
        "Start of the window over which R(t)'s statistics and spectrum are taken; negative: "
        "once the load (and the speed, if any) has been ramped up."},
+      {"electrical.measurement_frequency", K::number, "1000.0", "Hz",
+       "With lubrication.model = film: the frequency at which the impedance (magnitude, phase) "
+       "is measured (the probe's AC current)."},
       {"electrical.netlists_from", K::number, "0.0", "s",
        "With run --netlists DIR: first sample time written as a netlist."},
       {"electrical.netlists_to", K::number, "1e30", "s",
        "With run --netlists DIR: last sample time written as a netlist."},
+
+      {"lubrication.model",
+       K::string,
+       "\"dry\"",
+       "-",
+       "dry: metallic contacts through spots (the paper; electrical.model); film: each "
+       "ball–race contact runs on an elastohydrodynamic film (Hamrock–Dowson, from its load and "
+       "the entrainment speed of the DEM), and by its film parameter Λ is metallic (boundary), "
+       "the film's capacitance in parallel with its resistance (full film) or a blend by the "
+       "asperities' load fraction (mixed): the bearing becomes an impedance.",
+       {"dry", "film"}},
+      {"lubrication.lubricant", K::string, "\"iso_vg68\"", "-",
+       "Lubricant from data/lubricants/NAME.toml (iso_vg68, iso_vg32, iso_vg2 at 40 °C); the "
+       "four keys below override its values."},
+      {"lubrication.viscosity", K::number, "catalogue", "Pa·s",
+       "Dynamic viscosity η0 at the operating temperature."},
+      {"lubrication.pressure_viscosity", K::number, "catalogue", "1/Pa",
+       "Pressure–viscosity coefficient α (Barus)."},
+      {"lubrication.relative_permittivity", K::number, "catalogue", "-",
+       "Relative permittivity εr of the oil."},
+      {"lubrication.resistivity", K::number, "catalogue", "Ω·m",
+       "Electrical resistivity of the oil."},
+      {"lubrication.ball_roughness", K::number, "5e-8", "m", "RMS roughness σ of the balls."},
+      {"lubrication.inner_race_roughness", K::number, "1e-7", "m",
+       "RMS roughness σ of the inner race."},
+      {"lubrication.outer_race_roughness", K::number, "1e-7", "m",
+       "RMS roughness σ of the outer race."},
+      {"lubrication.groove_conformity", K::number, "0.52", "-",
+       "Groove radius / ball diameter f, for the contacts' transverse radius (the 2D model has "
+       "no groove; 0.52 is usual for deep-groove bearings)."},
+      {"lubrication.outer_zone_factor", K::number, "0.7", "-",
+       "Capacitance of the film outside the Hertz zone, as a fraction of the Hertz zone's "
+       "ε0·εr·A/h_c (0.5–0.8 for a gap flooded out to 2–8 semi-axes)."},
+      {"lubrication.boundary_lambda", K::number, "1.0", "-",
+       "Λ below which a contact is in boundary lubrication."},
+      {"lubrication.full_film_lambda", K::number, "3.0", "-",
+       "Λ above which a contact runs on a full film (mixed between the two)."},
 
       {"output.interval", K::number, "0.0001", "s",
        "Interval of the HDF5 frames (positions, ball loads, cage, micro-contacts)."},
