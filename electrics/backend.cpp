@@ -1,6 +1,7 @@
 #include "electrics/backend.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <mutex>
 
@@ -54,6 +55,21 @@ Scalar Solution<Scalar>::source_current(std::string_view source_name) const {
 }
 template struct Solution<double>;
 template struct Solution<std::complex<double>>;
+
+TransientSolution Backend::solve_transient(const Network&, const TransientOptions&) {
+  throw BackendError(name(), "this backend has no transient analysis");
+}
+
+std::vector<double> transient_times(const TransientOptions& o) {
+  if (!(o.step > 0.0) || !(o.stop_time >= o.step) || !std::isfinite(o.stop_time))
+    throw std::invalid_argument("electrics: a transient needs 0 < step <= stop_time, finite");
+  if (!(o.relative_tolerance > 0.0) || !(o.absolute_tolerance > 0.0))
+    throw std::invalid_argument("electrics: a transient's tolerances must be positive");
+  const auto steps = static_cast<std::size_t>(std::floor(o.stop_time / o.step + 1e-9));
+  std::vector<double> times(steps + 1);
+  for (std::size_t k = 0; k <= steps; ++k) times[k] = double(k) * o.step;
+  return times;
+}
 
 void register_backend(const std::string& name, BackendFactory factory) {
   if (name.empty() || !factory)

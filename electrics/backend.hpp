@@ -55,6 +55,27 @@ struct AcSolution : Solution<std::complex<double>> {
   double frequency_hz = 0.0;  // small-signal phasors at this frequency
 };
 
+// A transient analysis (Backend::solve_transient): the network from rest (every capacitor
+// uncharged, every node at 0 V, as SPICE's `uic` with no initial conditions), driven by its
+// sources' waveforms (Element::waveform; a source without one keeps its DC value), which
+// must therefore all be 0 at t = 0.
+struct TransientOptions {
+  double stop_time = 0.0;  // [s]
+  double step = 0.0;       // [s] the solution is reported at k·step, k = 0 .. stop/step
+  double relative_tolerance = 1e-8;
+  double absolute_tolerance = 1e-12;  // [V] and [A]
+};
+struct TransientSolution {
+  std::vector<double> time;                        // [s]
+  std::vector<std::vector<double>> node_voltages;  // [sample][NodeId], ground 0
+  std::vector<bool> floating;  // per node: no path to ground even through capacitors
+  double voltage(std::size_t sample, NodeId node) const {
+    return node_voltages.at(sample).at(node);
+  }
+};
+// The report times of a transient: k·step up to stop_time (within 1e-9 of a step).
+std::vector<double> transient_times(const TransientOptions& options);
+
 // One instance serves one thread at a time (it caches per-topology work); instances are
 // independent, except that all "ngspice" instances share the process's one simulator and
 // take turns on it.
@@ -72,6 +93,10 @@ class Backend {
   }
   // Sources contribute their AC phasors only; frequency_hz must be finite and > 0.
   virtual AcSolution solve_ac(const Network& network, double frequency_hz) = 0;
+  // Node voltages over time (see TransientOptions). The default throws BackendError: a
+  // backend without a transient analysis says so.
+  virtual TransientSolution solve_transient(const Network& network,
+                                            const TransientOptions& options);
 };
 
 // --- registry (LAMMPS style: a factory per name, instances built from a string) -------

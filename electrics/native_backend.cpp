@@ -479,6 +479,14 @@ class NodalSystem {
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> rhs_, x_;
 };
 
+}  // namespace
+
+namespace detail {
+TransientSolution native_transient(const Network& network, const TransientOptions& options);
+}  // namespace detail
+
+namespace {
+
 class NativeBackend final : public Backend {
  public:
   std::string name() const override { return kBackendName; }
@@ -500,6 +508,12 @@ class NativeBackend final : public Backend {
     ac_.solve(network, 2.0 * std::numbers::pi * frequency_hz, solution);
     solution.frequency_hz = frequency_hz;
     return solution;
+  }
+
+  // IDA on the network's DAE (native_transient.cpp).
+  TransientSolution solve_transient(const Network& network,
+                                    const TransientOptions& options) override {
+    return detail::native_transient(network, options);
   }
 
  private:

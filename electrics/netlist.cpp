@@ -125,6 +125,16 @@ std::vector<std::string> netlist_lines(const Network& network, const NetlistOpti
     } else {
       card += "dc " + spice_number(e.value) + " ac " + spice_number(e.ac_magnitude) + " " +
               spice_number(e.ac_phase_deg);
+      const Waveform& w = e.waveform;
+      if (w.kind == Waveform::Kind::sine)
+        card += " sin(" + spice_number(w.offset) + " " + spice_number(w.amplitude) + " " +
+                spice_number(w.frequency) + " " + spice_number(w.delay) + " " +
+                spice_number(w.damping) + ")";
+      else if (w.kind == Waveform::Kind::pulse)
+        card += " pulse(" + spice_number(w.initial) + " " + spice_number(w.pulsed) + " " +
+                spice_number(w.delay) + " " + spice_number(w.rise) + " " + spice_number(w.fall) +
+                " " + spice_number(w.width) +
+                (w.period > 0.0 ? " " + spice_number(w.period) : std::string()) + ")";
     }
     lines.push_back(std::move(card));
   }

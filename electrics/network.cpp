@@ -1,5 +1,6 @@
 #include "electrics/network.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <complex>
@@ -282,6 +283,122 @@ void Network::set_ac(std::size_t index, double magnitude, double phase_deg) {
     throw std::invalid_argument("electrics: " + describe(e) + ": AC phasor must be finite");
   e.ac_magnitude = magnitude;
   e.ac_phase_deg = phase_deg;
+}
+
+Waveform Waveform::sine(double offset, double amplitude, double frequency, double delay,
+                        double damping) {
+  Waveform w;
+  w.kind = Kind::sine;
+  w.offset = offset;
+  w.amplitude = amplitude;
+  w.frequency = frequency;
+  w.delay = delay;
+  w.damping = damping;
+  return w;
+}
+
+Waveform Waveform::pulse(double initial, double pulsed, double delay, double rise, double fall,
+                         double width, double period) {
+  Waveform w;
+  w.kind = Kind::pulse;
+  w.initial = initial;
+  w.pulsed = pulsed;
+  w.delay = delay;
+  w.rise = rise;
+  w.fall = fall;
+  w.width = width;
+  w.period = period;
+  return w;
+}
+
+void Network::set_waveform(std::size_t index, const Waveform& w) {
+  element(index);  // bounds check
+  Element& e = elements_[index];
+  if (e.kind != ElementKind::current_source && e.kind != ElementKind::voltage_source)
+    throw std::invalid_argument("electrics: " + describe(e) + " has no waveform");
+  for (double v : {w.offset, w.amplitude, w.frequency, w.delay, w.damping, w.initial, w.pulsed,
+                   w.rise, w.fall, w.width, w.period})
+    if (!std::isfinite(v))
+      throw std::invalid_argument("electrics: " + describe(e) + ": waveform values must be finite");
+  const bool bad_sine = w.kind == Waveform::Kind::sine && (w.frequency < 0.0 || w.delay < 0.0);
+  const bool bad_pulse =
+      w.kind == Waveform::Kind::pulse &&
+      (w.delay < 0.0 || !(w.rise > 0.0) || !(w.fall > 0.0) || w.width < 0.0 || w.period < 0.0 ||
+       (w.period > 0.0 && w.period < w.rise + w.width + w.fall));
+  if (bad_sine || bad_pulse)
+    throw std::invalid_argument("electrics: " + describe(e) +
+                                ": waveform times must be >= 0, a pulse's edges > 0 and its "
+                                "period at least rise + width + fall");
+  e.waveform = w;
+}
+
+double source_value_at(const Element& e, double t) {
+  const Waveform& w = e.waveform;
+  switch (w.kind) {
+    case Waveform::Kind::dc:
+      return e.value;
+    case Waveform::Kind::sine: {
+      if (t <= w.delay) return w.offset;
+      const double tau = t - w.delay;
+      return w.offset + w.amplitude * std::sin(2.0 * std::numbers::pi * w.frequency * tau) *
+                            std::exp(-w.damping * tau);
+    }
+    case Waveform::Kind::pulse: {
+      if (t <= w.delay) return w.initial;
+      double tau = t - w.delay;
+      if (w.period > 0.0) tau = std::fmod(tau, w.period);
+      if (tau < w.rise) return w.initial + (w.pulsed - w.initial) * tau / w.rise;
+      tau -= w.rise;
+      if (tau <= w.width) return w.pulsed;
+      tau -= w.width;
+      if (tau < w.fall) return w.pulsed + (w.initial - w.pulsed) * tau / w.fall;
+      return w.initial;
+    }
+  }
+  return e.value;
+}
+
+double source_slope_at(const Element& e, double t) {
+  const Waveform& w = e.waveform;
+  switch (w.kind) {
+    case Waveform::Kind::dc:
+      return 0.0;
+    case Waveform::Kind::sine: {
+      if (t < w.delay) return 0.0;
+      const double tau = t - w.delay, omega = 2.0 * std::numbers::pi * w.frequency;
+      return w.amplitude * std::exp(-w.damping * tau) *
+             (omega * std::cos(omega * tau) - w.damping * std::sin(omega * tau));
+    }
+    case Waveform::Kind::pulse: {
+      if (t < w.delay) return 0.0;
+      double tau = t - w.delay;
+      if (w.period > 0.0) tau = std::fmod(tau, w.period);
+      if (tau < w.rise) return (w.pulsed - w.initial) / w.rise;
+      tau -= w.rise;
+      if (tau < w.width) return 0.0;
+      tau -= w.width;
+      if (tau < w.fall) return (w.initial - w.pulsed) / w.fall;
+      return 0.0;
+    }
+  }
+  return 0.0;
+}
+
+std::vector<double> waveform_breakpoints(const Element& e, double stop) {
+  std::vector<double> times;
+  const Waveform& w = e.waveform;
+  if (w.kind == Waveform::Kind::sine) {
+    if (w.delay > 0.0 && w.delay < stop) times.push_back(w.delay);
+  } else if (w.kind == Waveform::Kind::pulse) {
+    for (double start = w.delay; start < stop; start += w.period) {
+      for (double corner :
+           {start, start + w.rise, start + w.rise + w.width, start + w.rise + w.width + w.fall})
+        if (corner > 0.0 && corner < stop) times.push_back(corner);
+      if (!(w.period > 0.0)) break;
+    }
+  }
+  std::sort(times.begin(), times.end());
+  return times;
 }
 
 std::size_t Network::element_index(std::string_view name) const {

@@ -29,6 +29,23 @@ enum class Analysis { dc, ac };
 
 const char* to_string(ElementKind kind);
 
+// A source's time dependence in a transient analysis, as SPICE's SIN and PULSE define it
+// (so that a netlist reads the same); `dc`: the source keeps its DC value throughout.
+struct Waveform {
+  enum class Kind { dc, sine, pulse };
+  Kind kind = Kind::dc;
+  // sine: offset before `delay`, then offset + amplitude·sin(2πf·τ)·e^(−damping·τ), τ = t − delay.
+  double offset = 0.0, amplitude = 0.0, frequency = 0.0, delay = 0.0, damping = 0.0;
+  // pulse: `initial` until `delay`, a linear rise over `rise` to `pulsed`, held for `width`, a
+  // linear fall over `fall`, repeated every `period` (0: once). rise, fall > 0.
+  double initial = 0.0, pulsed = 0.0, rise = 0.0, fall = 0.0, width = 0.0, period = 0.0;
+
+  static Waveform sine(double offset, double amplitude, double frequency, double delay = 0.0,
+                       double damping = 0.0);
+  static Waveform pulse(double initial, double pulsed, double delay, double rise, double fall,
+                        double width, double period = 0.0);
+};
+
 // One two-terminal element. Signs follow SPICE, so that netlists read the same:
 // - voltage source: v(plus) - v(minus) = value;
 // - current source: `value` amperes flow from `plus` through the source to `minus`, i.e. the
@@ -45,6 +62,7 @@ struct Element {
   double ac_magnitude = 0.0;  // sources only: the AC phasor, magnitude ...
   double ac_phase_deg = 0.0;  // ... and phase in degrees
   std::string comment;        // free text carried into netlists ("ball 3, inner race")
+  Waveform waveform{};        // sources only: the value in a transient analysis
 
   // An element that carries no current whatever the voltages: an open resistor or a zero
   // capacitor. Kept in the network (its pattern does not change) but conducts nothing.
@@ -112,6 +130,8 @@ class Network {
     }
   }
   void set_ac(std::size_t element, double magnitude, double phase_deg);  // sources only
+  // Sources only; throws std::invalid_argument on a non-finite or non-physical parameter.
+  void set_waveform(std::size_t element, const Waveform& waveform);
 
   std::size_t element_count() const { return elements_.size(); }
   const Element& element(std::size_t index) const;
@@ -155,6 +175,14 @@ class Network {
   std::unordered_map<std::string, std::size_t> element_ids_;
   std::uint64_t pattern_stamp_ = 0;
 };
+
+// A source's value at time t of a transient analysis (its DC value for Waveform::Kind::dc).
+double source_value_at(const Element& source, double t);
+// Its slope d/dt at t, from the right (at a pulse's corner, that of the segment starting).
+double source_slope_at(const Element& source, double t);
+// The times in (0, stop) where a source's waveform has a corner (pulse edges), sorted: an
+// integrator stops there rather than step across.
+std::vector<double> waveform_breakpoints(const Element& source, double stop);
 
 // --- floating parts -------------------------------------------------------------------
 //

@@ -127,8 +127,8 @@ double parse_number(const std::string& text, const std::string& context) {
   return value;
 }
 
-// The first point of an ASCII rawfile (as `write` makes with filetype=ascii), by vector name.
-ngspice::Vectors parse_ascii_rawfile(const std::string& text) {
+// Every point of an ASCII rawfile (as `write` makes with filetype=ascii), by vector name.
+std::vector<ngspice::Vectors> parse_ascii_rawfile_points(const std::string& text) {
   std::istringstream in(text);
   std::size_t variable_count = 0;
   std::vector<std::string> names;
@@ -152,19 +152,28 @@ ngspice::Vectors parse_ascii_rawfile(const std::string& text) {
   }
   if (!values_found || names.size() != variable_count || variable_count == 0)
     fail("the rawfile is incomplete:\n" + text);
-  std::string point;
-  in >> point;  // the point's index, 0
-  ngspice::Vectors vectors;
-  for (const std::string& name : names) {
-    std::string token;
-    if (!(in >> token)) fail("the rawfile has no value for " + name);
-    const auto comma = token.find(',');  // complex data: "re,im"
-    const std::string context = "the rawfile's value of " + name;
-    vectors[name] = comma == std::string::npos
-                        ? std::complex<double>(parse_number(token, context), 0.0)
-                        : std::complex<double>(parse_number(token.substr(0, comma), context),
-                                               parse_number(token.substr(comma + 1), context));
+  std::vector<ngspice::Vectors> points;
+  for (std::string point; in >> point;) {  // the point's index, then one value per vector
+    ngspice::Vectors vectors;
+    for (const std::string& name : names) {
+      std::string token;
+      if (!(in >> token)) fail("the rawfile has no value for " + name);
+      const auto comma = token.find(',');  // complex data: "re,im"
+      const std::string context = "the rawfile's value of " + name;
+      vectors[name] = comma == std::string::npos
+                          ? std::complex<double>(parse_number(token, context), 0.0)
+                          : std::complex<double>(parse_number(token.substr(0, comma), context),
+                                                 parse_number(token.substr(comma + 1), context));
+    }
+    points.push_back(std::move(vectors));
   }
+  if (points.empty()) fail("the rawfile has no point:\n" + text);
+  return points;
+}
+
+// The first point, as an operating point or a one-frequency AC analysis has.
+ngspice::Vectors parse_ascii_rawfile(const std::string& text) {
+  ngspice::Vectors vectors = parse_ascii_rawfile_points(text).front();
   vectors.erase("frequency");  // the AC scale
   return vectors;
 }
@@ -193,6 +202,10 @@ std::string with_control_block(const std::string& netlist, const std::string& co
   return text + control + ".end\n";
 }
 
+// `netlist` run by `ngspice -b` with `command` in its .control block: the ASCII rawfile.
+std::string run_batch_text(const std::string& netlist, const std::string& command,
+                           const ngspice::BatchOptions& options);
+
 class NgspiceBatchBackend final : public Backend {
  public:
   std::string name() const override { return kBatchBackendName; }
@@ -208,6 +221,20 @@ class NgspiceBatchBackend final : public Backend {
     const ngspice_detail::Deck deck = ngspice_detail::make_deck(network, Analysis::ac);
     return ngspice_detail::ac_solution(network, deck, run(deck, Analysis::ac, frequency_hz),
                                        frequency_hz, kBatchBackendName);
+  }
+
+  TransientSolution solve_transient(const Network& network,
+                                    const TransientOptions& options) override {
+    const ngspice_detail::Deck deck = ngspice_detail::make_transient_deck(network, options);
+    std::string netlist;
+    for (const std::string& line : deck.netlist_lines()) netlist += line + "\n";
+    const std::string raw =
+        run_batch_text(netlist, ngspice_detail::transient_command(options), options_);
+    // The rawfile's names are ngspice's print names already: "time", "v(node)", "i(source)".
+    std::map<std::string, std::vector<double>> series;
+    for (const ngspice::Vectors& point : parse_ascii_rawfile_points(raw))
+      for (const auto& [name, value] : point) series[name].push_back(value.real());
+    return ngspice_detail::transient_solution(network, deck, series, options, kBatchBackendName);
   }
 
  private:
@@ -243,9 +270,16 @@ std::string ngspice::find_ngspice_executable() {
 
 ngspice::Vectors ngspice::run_batch(const std::string& netlist, Analysis analysis,
                                     double frequency_hz, const BatchOptions& options) {
-  const std::string command = analysis_command(analysis, frequency_hz);
+  return parse_ascii_rawfile(
+      run_batch_text(netlist, analysis_command(analysis, frequency_hz), options));
+}
+
+namespace {
+
+std::string run_batch_text(const std::string& netlist, const std::string& command,
+                           const ngspice::BatchOptions& options) {
   const std::string executable =
-      options.executable.empty() ? find_ngspice_executable() : options.executable;
+      options.executable.empty() ? ngspice::find_ngspice_executable() : options.executable;
   TemporaryFolder folder;
   {
     std::ofstream file(folder.path() / "circuit.cir");
@@ -261,10 +295,20 @@ ngspice::Vectors ngspice::run_batch(const std::string& netlist, Analysis analysi
          result.standard_error);
   // For our linear circuits ngspice writes to stderr only when something went wrong
   // (parse errors, singular matrices and the gmin stepping that tries to rescue them).
-  if (!result.standard_error.empty()) fail("ngspice reported:\n" + result.standard_error);
+  // Except the progress of a long transient ("Reference value : 1.2e-04", carriage-return
+  // separated), which is chatter.
+  std::string errors = result.standard_error;
+  for (std::size_t at; (at = errors.find("Reference value")) != std::string::npos;) {
+    const std::size_t end = errors.find_first_of("\r\n", at);
+    errors.erase(at, end == std::string::npos ? std::string::npos : end - at + 1);
+  }
+  if (errors.find_first_not_of(" \r\n") != std::string::npos)
+    fail("ngspice reported:\n" + result.standard_error);
   const fs::path raw = folder.path() / "result.raw";
   if (!fs::exists(raw)) fail("ngspice wrote no results; its output:\n" + result.standard_output);
-  return parse_ascii_rawfile(read_text(raw));
+  return read_text(raw);
 }
+
+}  // namespace
 
 }  // namespace bearingsim::electrics

@@ -51,7 +51,7 @@ void fill_solution(Solution<Scalar>& solution, const Network& network, const Dec
 }  // namespace
 
 Deck make_deck(const Network& network, Analysis analysis) {
-  Deck deck{analysis, find_floating(network, analysis), {}, {}};
+  Deck deck{analysis, find_floating(network, analysis), {}, {}, {}};
   deck.tied = with_floating_ties(network, deck.floating);
   deck.names = spice_names(deck.tied);
   return deck;
@@ -63,7 +63,76 @@ std::vector<std::string> Deck::netlist_lines() const {
   // An AC analysis needs no operating point for a linear circuit, and parts that float at
   // DC (held only by capacitors) would make that operating point singular.
   if (analysis == Analysis::ac) options.cards.push_back(".option noopac");
+  options.cards.insert(options.cards.end(), extra_cards.begin(), extra_cards.end());
   return electrics::netlist_lines(tied, options);
+}
+
+Deck make_transient_deck(const Network& network, const TransientOptions& options) {
+  transient_times(options);  // validates
+  for (const Element& e : network.elements())
+    if ((e.kind == ElementKind::voltage_source || e.kind == ElementKind::current_source) &&
+        source_value_at(e, 0.0) != 0.0)
+      throw std::invalid_argument(
+          "electrics: a transient starts from rest, so every source "
+          "must be 0 at t = 0; '" +
+          e.name + "' is not");
+  // Capacitor-held parts are fine in a transient from rest; only parts that nothing at all
+  // joins to ground are tied, as for an AC solve.
+  Deck deck = make_deck(network, Analysis::ac);
+  deck.analysis = Analysis::dc;  // no ".option noopac": there is no operating point anyway
+  // interp: the output at the report times, not at ngspice's own steps (by linear
+  // interpolation between them: see transient_command). Tolerances: reltol as asked
+  // (ngspice's default is 1e-3), abstol for currents, vntol for voltages; chgtol (1e-14 C by
+  // default, the charge of 40 pF at 0.25 mV) out of the way; trtol = 1 trusts the truncation
+  // error estimate as it is (its default 7 lets steps grow sevenfold past it).
+  deck.extra_cards = {".options interp reltol=" + spice_number(options.relative_tolerance) +
+                      " abstol=" + spice_number(options.absolute_tolerance) + " vntol=" +
+                      spice_number(options.absolute_tolerance) + " chgtol=1e-22 trtol=1"};
+  return deck;
+}
+
+std::string transient_command(const TransientOptions& options) {
+  // At most step/50 per ngspice step: `interp` interpolates linearly, an error of h²/8·v''
+  // (measured on an RC under a sine, 100 report times per period: 2e-4 of the amplitude
+  // with h = step, 3e-7 with step/50, as h² says).
+  return "tran " + spice_number(options.step) + " " + spice_number(options.stop_time) + " 0 " +
+         spice_number(options.step / 50.0) + " uic";
+}
+
+TransientSolution transient_solution(const Network& network, const Deck& deck,
+                                     const std::map<std::string, std::vector<double>>& vectors,
+                                     const TransientOptions& options, const std::string& backend) {
+  TransientSolution solution;
+  solution.time = transient_times(options);
+  const std::size_t samples = solution.time.size();
+  // With `interp` ngspice reports from the first step on, without t = 0, where everything is
+  // at rest (0 V): that row is ours.
+  const auto time_vector = vectors.find("time");
+  const std::size_t first =
+      time_vector != vectors.end() && time_vector->second.size() + 1 == samples ? 1 : 0;
+  auto lookup = [&](const std::string& name) -> const std::vector<double>& {
+    auto found = vectors.find(name);
+    if (found == vectors.end()) throw BackendError(backend, "ngspice returned no vector " + name);
+    if (found->second.size() + first != samples)
+      throw BackendError(backend, "ngspice returned " + std::to_string(found->second.size()) +
+                                      " points of " + name + " for " + std::to_string(samples) +
+                                      " report times");
+    for (double v : found->second)
+      if (!std::isfinite(v)) throw BackendError(backend, "ngspice returned a non-finite " + name);
+    return found->second;
+  };
+  const std::vector<double>& time = lookup("time");
+  for (std::size_t k = first; k < samples; ++k)
+    if (std::abs(time[k - first] - solution.time[k]) > 1e-9 * options.step)
+      throw BackendError(backend, "ngspice's point " + std::to_string(k - first) + " is at t = " +
+                                      spice_number(time[k - first]) + " s, not at a report time");
+  solution.node_voltages.assign(samples, std::vector<double>(network.node_count(), 0.0));
+  for (NodeId node = 1; node < network.node_count(); ++node) {
+    const std::vector<double>& v = lookup("v(" + deck.names.nodes[node] + ")");
+    for (std::size_t k = first; k < samples; ++k) solution.node_voltages[k][node] = v[k - first];
+  }
+  solution.floating = deck.floating.floating;
+  return solution;
 }
 
 void check_frequency(double frequency_hz) {

@@ -105,6 +105,28 @@ class NgspiceSession {
     return vectors;
   }
 
+  // Every real vector of the current plot, all its points ("time", "a", "v1#branch"), for
+  // a transient; throws unless the current plot's name starts with `plot_type` ("tran").
+  std::map<std::string, std::vector<double>> current_plot_series(const std::string& plot_type) {
+    check_alive();
+    const char* current = ngSpice_CurPlot();
+    const std::string plot = current ? current : "";
+    if (plot.rfind(plot_type, 0) != 0)
+      fail("the analysis produced no '" + plot_type + "' plot (current plot: '" + plot + "')");
+    std::vector<std::string> names;
+    for (char** name = ngSpice_AllVecs(const_cast<char*>(plot.c_str())); name && *name; ++name)
+      names.emplace_back(*name);
+    std::map<std::string, std::vector<double>> series;
+    for (const std::string& name : names) {
+      std::string qualified = plot + "." + name;
+      const pvector_info info = ngGet_Vec_Info(qualified.data());
+      if (!info || info->v_length < 1 || !info->v_realdata)
+        fail("vector " + qualified + " is missing, empty or complex");
+      series[name].assign(info->v_realdata, info->v_realdata + info->v_length);
+    }
+    return series;
+  }
+
   // Removes our circuit and all plots; never throws (used on error paths too).
   void discard() noexcept {
     loaded_key_.clear();
@@ -162,7 +184,8 @@ class NgspiceSession {
   static int on_print(char* text, int, void* self_pointer) {
     auto* self = static_cast<NgspiceSession*>(self_pointer);
     const std::string line = text ? text : "";
-    if (line.rfind("stderr ", 0) == 0) {
+    // A long transient's progress ("Reference value : ...") arrives as stderr: chatter.
+    if (line.rfind("stderr ", 0) == 0 && line.find("Reference value") == std::string::npos) {
       self->errors_.push_back(line.substr(7));
     } else {
       self->recent_output_.push_back(line.rfind("stdout ", 0) == 0 ? line.substr(7) : line);

@@ -98,6 +98,22 @@ ngspice::Vectors solve_deck(const Deck& deck, Analysis analysis, double frequenc
   }
 }
 
+// A transient's series under the names of ngspice::Vectors ("time", "v(node)", "i(source)").
+std::map<std::string, std::vector<double>> normalised_series(
+    std::map<std::string, std::vector<double>> raw) {
+  std::map<std::string, std::vector<double>> series;
+  for (auto& [name, values] : raw) {
+    const auto branch = name.rfind("#branch");
+    if (name == "time")
+      series["time"] = std::move(values);
+    else if (branch != std::string::npos && branch + 7 == name.size())
+      series["i(" + name.substr(0, branch) + ")"] = std::move(values);
+    else
+      series["v(" + name + ")"] = std::move(values);
+  }
+  return series;
+}
+
 class NgspiceSharedBackend final : public Backend {
  public:
   std::string name() const override { return kSharedBackendName; }
@@ -113,6 +129,24 @@ class NgspiceSharedBackend final : public Backend {
     const Deck deck = ngspice_detail::make_deck(network, Analysis::ac);
     return ngspice_detail::ac_solution(network, deck, solve_deck(deck, Analysis::ac, frequency_hz),
                                        frequency_hz, kSharedBackendName);
+  }
+
+  // `tran ... uic` on a circuit loaded for this solve only (a transient is not per sample).
+  TransientSolution solve_transient(const Network& network,
+                                    const TransientOptions& options) override {
+    const Deck deck = ngspice_detail::make_transient_deck(network, options);
+    NgspiceSession& session = NgspiceSession::instance();
+    const auto lock = session.lock();
+    try {
+      session.load_circuit(deck.netlist_lines(), {});
+      session.command(ngspice_detail::transient_command(options));
+      auto series = normalised_series(session.current_plot_series("tran"));
+      session.discard();
+      return ngspice_detail::transient_solution(network, deck, series, options, kSharedBackendName);
+    } catch (...) {
+      session.discard();
+      throw;
+    }
   }
 };
 
