@@ -1114,8 +1114,49 @@ def fig_von_mises(run: Run, figs: Figures):
     figs.save(fig, "von_mises", "Von Mises stress", caption)
 
 
+def fig_impedance(run: Run, figs: Figures):
+    """Lubricated runs: |Z|(t) and phase at the measurement frequency, and Λ per contact."""
+    z = run.series("/observables/impedance")
+    lam = run.series("/observables/lambda")
+    if z is None or not len(z[0]):
+        return
+    t, zv = z[0], np.asarray(z[1], float).reshape(len(z[0]), 2)
+    fig, (az, al) = plt.subplots(2, 1, figsize=(7.5, 6.4), sharex=True, layout="constrained")
+    mag = np.where(np.isfinite(zv[:, 0]), zv[:, 0], np.nan)
+    az.plot(t * 1e3, mag, "-", color="tab:blue", lw=1.0, label="|Z|")
+    az.set_yscale("log")
+    f = run.s("electrical.measurement_frequency_hz")
+    az.set_ylabel("|Z| [Ω]" + (f" at {si(f, 'Hz')}" if f else ""))
+    ap = az.twinx()
+    ap.plot(t * 1e3, zv[:, 1], "-", color="tab:orange", lw=0.8, label="phase")
+    ap.set_ylabel("phase [°]", color="tab:orange")
+    ap.set_ylim(-95, 5)
+    regime = run.s("electrical.regime")
+    az.set_title("Bearing impedance" + (f" ({str(regime).replace('_', ' ')})" if regime else ""))
+    if lam is not None and len(lam[0]):
+        lt, lv = lam[0], np.asarray(lam[1], float)
+        lv = lv.reshape(len(lt), -1, 2)
+        for b in range(lv.shape[1]):
+            for race, style in ((1, "-"), (0, "--")):
+                y = lv[:, b, race]
+                if np.isfinite(y).any():
+                    al.plot(lt * 1e3, y, style, lw=0.8, color=plt.cm.tab10.colors[b % 10],
+                            label=f"ball {b}" if race == 1 else None)
+        for bound in (1.0, 3.0):
+            al.axhline(bound, color="0.4", ls=":", lw=1.0)
+        al.set_yscale("log")
+        al.set_ylabel("film parameter Λ")
+        _legend_below(al, 5)
+    al.set_xlabel("time t [ms]")
+    caption = ("Impedance between the rings at the measurement frequency against time (phase "
+               "on the right axis), and the film parameter Λ of each loaded contact (solid: "
+               "inner race, dashed: outer; dotted: the boundary and full-film bounds). "
+               + run.describe())
+    figs.save(fig, "impedance", "Impedance and film parameter", caption)
+
+
 RUN_FIGURES = (fig_load_distribution, fig_load_distribution_time, fig_history, fig_model,
-               fig_resistance, fig_spectrum, fig_von_mises)
+               fig_resistance, fig_impedance, fig_spectrum, fig_von_mises)
 
 
 # ---------------------------------------------------------------------------------------
@@ -1412,8 +1453,67 @@ def fig_sweep_load_distribution(sw: Sweep, figs: Figures):
     figs.save(fig, "sweep_load_distribution", "Sweep: load distributions", caption)
 
 
-SWEEP_FIGURES = (fig_sweep_summary, fig_sweep_resistance_vs_load, fig_sweep_resistance,
-                 fig_sweep_spectrum, fig_sweep_load_distribution)
+REGIME_STYLE = {"boundary": ("tab:red", "s"), "mixed": ("tab:orange", "D"),
+                "full_film": ("tab:blue", "o")}
+
+
+def fig_sweep_impedance(sw: Sweep, figs: Figures):
+    """Lubricated sweeps: |Z| and the phase at the measurement frequency, and the mean film
+    parameter, against the varied key (shaft speed, viscosity...), marked by regime."""
+    rows = [r for r in sw.rows if _finite(r.get("impedance_ohm"))]
+    xk = sw.x_key()
+    if not rows or xk is None or not all(_finite(r.get(xk)) for r in rows):
+        return
+    rows.sort(key=lambda r: float(r[xk]))
+    x = np.asarray([float(r[xk]) for r in rows])
+    Z = np.asarray([float(r["impedance_ohm"]) for r in rows])
+    phase = np.asarray([float(r["phase_deg"]) if _finite(r.get("phase_deg")) else np.nan
+                        for r in rows])
+    lam = np.asarray([float(r["lambda_mean"]) if _finite(r.get("lambda_mean")) else np.nan
+                      for r in rows])
+    fig, (az, ap, al) = plt.subplots(3, 1, figsize=(7, 8.2), sharex=True, layout="constrained")
+    az.plot(x, Z, "-", color="0.6", lw=1.0)
+    ap.plot(x, phase, "-", color="0.6", lw=1.0)
+    al.plot(x, lam, "-", color="0.6", lw=1.0)
+    for regime, (color, marker) in REGIME_STYLE.items():
+        pick = np.asarray([r.get("regime") == regime for r in rows])
+        if pick.any():
+            label = regime.replace("_", " ")
+            az.plot(x[pick], Z[pick], marker, color=color, ms=7, mec="k", mew=0.5, label=label)
+            ap.plot(x[pick], phase[pick], marker, color=color, ms=7, mec="k", mew=0.5)
+            al.plot(x[pick], lam[pick], marker, color=color, ms=7, mec="k", mew=0.5)
+    base = sw.first_run()
+    f = base.s("electrical.measurement_frequency_hz") if base else None
+    az.set_yscale("log")
+    az.set_ylabel("|Z| [Ω]" + (f" at {si(f, 'Hz')}" if f else ""))
+    az.legend(title="regime (most contacts)", loc="best")
+    az.grid(True, which="both", alpha=0.25)
+    ap.set_ylabel("phase [°]")
+    ap.set_ylim(-95, 5)
+    ap.grid(True, alpha=0.25)
+    al.set_yscale("log")
+    from matplotlib.ticker import FuncFormatter
+    al.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    al.yaxis.set_minor_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    al.set_ylabel("film parameter Λ (mean)")
+    for bound in (1.0, 3.0):
+        al.axhline(bound, color="0.4", ls=":", lw=1.0)
+    al.grid(True, which="both", alpha=0.25)
+    if x.min() > 0 and x.max() / x.min() > 20:
+        al.set_xscale("log")
+    unit = sw.units.get(xk, "")
+    al.set_xlabel(f"{xk} [{unit}]" if unit else xk)
+    az.set_title("Bearing impedance and lubrication regime")
+    caption = ("Impedance of the bearing between the rings at the measurement frequency "
+               "(mean |Z| and phase over each run's statistics window) and the mean film "
+               "parameter Λ of its loaded contacts (dotted: the boundary and full-film "
+               "bounds), against " + xk + "; marker: the regime most contacts are in. "
+               + sw.describe())
+    figs.save(fig, "sweep_impedance", "Sweep: |Z| and regime", caption)
+
+
+SWEEP_FIGURES = (fig_sweep_summary, fig_sweep_resistance_vs_load, fig_sweep_impedance,
+                 fig_sweep_resistance, fig_sweep_spectrum, fig_sweep_load_distribution)
 
 
 # ---------------------------------------------------------------------------------------

@@ -26,6 +26,12 @@ const std::vector<std::pair<std::string, std::string>> kColumns = {
     {"R_max_ohm", "/electrical/R_max_ohm"},
     {"conducting_balls_mean", "/electrical/conducting_balls_mean"},
     {"open_samples", "/electrical/open_samples"},
+    // Lubricated contacts (lubrication.model = "film"); empty for dry runs.
+    {"impedance_ohm", "/electrical/impedance_ohm"},
+    {"phase_deg", "/electrical/phase_deg"},
+    {"capacitance_F", "/electrical/capacitance_F"},
+    {"lambda_mean", "/electrical/lambda/mean"},
+    {"regime", "/electrical/regime"},
     {"wall_s", "/timing/wall_s"},
 };
 
