@@ -1,9 +1,11 @@
 // Benchmark: the cost of one electrical sample (micro-contacts → spots → network → R) with
-// each backend, on the loads of a loaded 6208 (5 conducting balls, 3–4 spots per race).
+// each backend, on the loads of a loaded 6208 (5 conducting balls, 3–4 spots per race); then
+// the same with lubricated contacts (ISO VG 68 at 500 rad/s: films, a DC and an AC solve).
 // Build: cmake --build build --target bench_coupling; run: build/bin/bench_coupling
 // [backend [samples]] (all three backends by default; a backend and a sample count make a
 // short run to profile, e.g. `valgrind --tool=callgrind bench_coupling native 2000`).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
@@ -50,5 +52,48 @@ int main(int argc, char** argv) {
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
         samples;
     std::printf("%-14s %12d %14.2f   (R ~ %.4g ohm)\n", name.c_str(), samples, us, sink / samples);
+  }
+
+  // Lubricated: the balls in pure rolling at 500 rad/s on the pitch circle.
+  const double Ri = 0.024, Ro = 0.0366, rb = 0.0063, Rp = 0.5 * (Ri + Ro), w = 500.0;
+  const double wc = w * Ri / (2 * Rp);
+  std::vector<double> x(9), y(9), vx(9), vy(9), spin(9, -wc * Rp / rb);
+  for (int b = 0; b < 9; ++b) {
+    const double psi = -std::numbers::pi / 2 + 2 * std::numbers::pi * b / 9;
+    x[b] = Rp * std::cos(psi);
+    y[b] = Rp * std::sin(psi);
+    vx[b] = -wc * Rp * std::sin(psi);
+    vy[b] = wc * Rp * std::cos(psi);
+  }
+  const coupling::BearingKinematics kinematics{x, y, vx, vy, spin, 0.0, 0.0, w, Ri, Ro, rb};
+  coupling::FilmModel film;
+  film.settings.lubricant = {"iso_vg68", 0.0588, 2.2e-8, 2.2, 1e10};
+  film.settings.ball_roughness = 5e-8;
+  film.settings.inner_race_roughness = film.settings.outer_race_roughness = 1e-7;
+  const double modulus = coupling::reduced_modulus(steel, steel);
+  film.inner = coupling::race_contact_geometry(rb, Ri, +1, 0.52, modulus);
+  film.outer = coupling::race_contact_geometry(rb, Ro, -1, 0.52, modulus);
+  for (const std::string& name : names) {
+    coupling::BearingCircuit circuit(
+        9, coupling::make_conduction_law("paper", {5.8e7, 0.0063, std::numbers::pi}),
+        electrics::make_backend(name), coupling::SpotCalculator(0.0063, steel, steel, radii, radii),
+        film);
+    const int samples = forced_samples > 0  ? forced_samples
+                        : name == "native"  ? 50000
+                        : name == "ngspice" ? 1000
+                                            : 20;
+    std::vector<mechanics::MicroContact> contacts = base;
+    double sink = 0.0;
+    circuit.sample(contacts, kinematics, 0, 0.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < samples; ++i) {
+      for (auto& c : contacts) c.normal_force *= (i % 2 ? 1.001 : 0.999);
+      sink += std::abs(circuit.sample(contacts, kinematics, i, 0.0).impedance);
+    }
+    const double us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+        samples;
+    std::printf("%-14s %12d %14.2f   (|Z| ~ %.4g ohm at 1 kHz, lubricated)\n", name.c_str(),
+                samples, us, sink / samples);
   }
 }

@@ -1494,7 +1494,9 @@ def fig_sweep_impedance(sw: Sweep, figs: Figures):
     al.set_yscale("log")
     from matplotlib.ticker import FuncFormatter
     al.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
-    al.yaxis.set_minor_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    # Minor labels at 2, 3 and 5 × 10^n only: all of them would overlap.
+    al.yaxis.set_minor_formatter(FuncFormatter(
+        lambda v, _: f"{v:g}" if v > 0 and f"{v:e}"[0] in "235" else ""))
     al.set_ylabel("film parameter Λ (mean)")
     for bound in (1.0, 3.0):
         al.axhline(bound, color="0.4", ls=":", lw=1.0)
