@@ -32,8 +32,9 @@ BearingCircuit::BearingCircuit(int balls, std::unique_ptr<ConductionLaw> law,
   // The probe is part of the network, built once: 1 A from the outer ring (ground) into
   // the inner ring, so that V(inner) is the resistance. Per sample only values change,
   // which is what lets the native backend keep its analysed pattern.
-  network_.add_current_source("probe", 0, inner_, 1.0, 0.0, 0.0,
-                              "1 A into the inner ring, out of the outer ring: V(inner_ring) = R");
+  probe_ = network_.add_current_source(
+      "probe", 0, inner_, 1.0, 0.0, 0.0,
+      "1 A into the inner ring, out of the outer ring: V(inner_ring) = R");
 }
 
 BearingCircuit::BearingCircuit(int balls, std::unique_ptr<ConductionLaw> law,
@@ -62,8 +63,8 @@ BearingCircuit::BearingCircuit(int balls, std::unique_ptr<ConductionLaw> law,
     film_capacitor_[out] = network_.add_capacitor("c_outer_" + ball, node, 0, 0.0,
                                                   "ball " + std::to_string(k) + ": outer film");
   }
-  network_.add_current_source("probe", 0, inner_, 1.0, 1.0, 0.0,
-                              "1 A (DC and AC) into the inner ring: V(inner_ring) = R, Z");
+  probe_ = network_.add_current_source("probe", 0, inner_, 1.0, 1.0, 0.0,
+                                       "1 A (DC and AC) into the inner ring: V(inner_ring) = R, Z");
 }
 
 ElectricalSample BearingCircuit::sample(std::span<const mechanics::MicroContact> contacts,
@@ -170,6 +171,54 @@ std::string BearingCircuit::netlist(const std::string& title) const {
     return electrics::write_impedance_netlist(network_, inner_, 0,
                                               film_->settings.measurement_frequency, title);
   return electrics::write_resistance_netlist(network_, inner_, 0, title);
+}
+
+BridgeSignal BearingCircuit::bridge_transient(const BridgeSettings& bridge,
+                                              electrics::Backend* backend) const {
+  if (!(bridge.resistance > 0.0) || !(bridge.frequency > 0.0) || bridge.periods < 1 ||
+      bridge.points_per_period < 8)
+    throw std::invalid_argument("bridge: resistance, frequency > 0, at least 1 period of 8 points");
+  electrics::Backend& solver = backend ? *backend : *backend_;
+  electrics::Network net = network_;
+  net.set_value(probe_, 0.0);  // the probe is not part of the bridge
+  net.set_ac(probe_, 0.0, 0.0);
+  const auto drive = net.add_node("bridge_drive");
+  const auto source = net.add_voltage_source("bridge", drive, 0, 0.0, 0.0, 0.0,
+                                             "the bridge's sine source, from rest");
+  net.set_waveform(source, electrics::Waveform::sine(0.0, bridge.amplitude, bridge.frequency));
+  net.add_resistor("bridge_resistor", drive, inner_, bridge.resistance,
+                   "the bridge's arm in series with the bearing");
+  const double period = 1.0 / bridge.frequency;
+  electrics::TransientOptions options;
+  options.step = period / bridge.points_per_period;
+  options.stop_time = period * bridge.periods;
+  const electrics::TransientSolution t = solver.solve_transient(net, options);
+  BridgeSignal out;
+  out.time = t.time;
+  for (std::size_t k = 0; k < t.time.size(); ++k) {
+    out.drive.push_back(t.voltage(k, drive));
+    out.bearing.push_back(t.voltage(k, inner_));
+  }
+  // The last period's fundamental: v ≈ a·sin ωt + b·cos ωt = A·sin(ωt + φ).
+  const double omega = 2.0 * std::numbers::pi * bridge.frequency;
+  const std::size_t n = std::size_t(bridge.points_per_period), last = t.time.size() - 1;
+  double a = 0.0, b = 0.0;
+  for (std::size_t k = last - n + 1; k <= last; ++k) {
+    a += out.bearing[k] * std::sin(omega * t.time[k]);
+    b += out.bearing[k] * std::cos(omega * t.time[k]);
+  }
+  a *= 2.0 / double(n);
+  b *= 2.0 / double(n);
+  out.amplitude = std::hypot(a, b);
+  out.phase_deg = std::atan2(b, a) * 180.0 / std::numbers::pi;
+  // The steady state the impedance predicts: the divider Z/(Z + R).
+  const std::complex<double> z =
+      electrics::impedance_between(solver, network_, inner_, 0, bridge.frequency);
+  const std::complex<double> ratio =
+      std::isfinite(z.real()) ? z / (z + bridge.resistance) : std::complex<double>(1.0, 0.0);
+  out.predicted_amplitude = bridge.amplitude * std::abs(ratio);
+  out.predicted_phase_deg = std::arg(ratio) * 180.0 / std::numbers::pi;
+  return out;
 }
 
 Spectrum amplitude_spectrum(std::span<const double> samples, double rate_hz) {

@@ -62,6 +62,24 @@ struct FilmModel {
   ContactGeometry inner, outer;
 };
 
+// A measurement bridge across the bearing: a sine voltage source of `amplitude` at
+// `frequency` driving the inner ring through `resistance`, the outer ring grounded, from rest
+// for `periods` periods at `points_per_period` (a transient analysis of the backend).
+struct BridgeSettings {
+  double resistance = 1e6;    // [Ω]
+  double amplitude = 1.0;     // [V]
+  double frequency = 1000.0;  // [Hz]
+  int periods = 5;
+  int points_per_period = 200;
+};
+struct BridgeSignal {
+  std::vector<double> time, drive, bearing;  // [s], [V] source and inner ring (bearing) voltage
+  // The bearing voltage's fundamental over the last period (Fourier projection), against
+  // the drive's phase; and what the impedance predicts for the steady state, Z/(Z + R).
+  double amplitude = 0.0, phase_deg = 0.0;
+  double predicted_amplitude = 0.0, predicted_phase_deg = 0.0;
+};
+
 class BearingCircuit {
  public:
   // Dry contacts (the paper's): one element set per ball, as the conduction law builds it.
@@ -89,8 +107,14 @@ class BearingCircuit {
   const ConductionLaw& law() const { return *law_; }
   electrics::Backend& backend() { return *backend_; }
   const std::vector<BallSpots>& spots() const { return spots_; }
-  // A standalone SPICE netlist of the network as last sampled; `ngspice -b` prints R.
+  // A standalone SPICE netlist of the network as last sampled; `ngspice -b` prints R (|Z|
+  // and phase with lubricated contacts).
   std::string netlist(const std::string& title) const;
+  // The network as last sampled under a measurement bridge, solved by `backend`'s transient
+  // analysis (the sampling backend's own if null). The prediction needs a lubricated circuit's
+  // impedance at the bridge's frequency, computed here by an AC solve.
+  BridgeSignal bridge_transient(const BridgeSettings& bridge,
+                                electrics::Backend* backend = nullptr) const;
 
  private:
   int balls_;
@@ -99,6 +123,7 @@ class BearingCircuit {
   SpotCalculator calculator_;
   electrics::Network network_;
   electrics::NodeId inner_ = 0;
+  std::size_t probe_ = 0;  // the probe source's element index
   std::vector<BallSpots> spots_;
   electrics::DcSolution solution_;  // of the last solve, its storage reused by the next
   // Lubricated contacts: the model, per ball and race the resistor and capacitor indices

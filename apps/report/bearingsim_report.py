@@ -1155,8 +1155,33 @@ def fig_impedance(run: Run, figs: Figures):
     figs.save(fig, "impedance", "Impedance and film parameter", caption)
 
 
+def fig_bridge(run: Run, figs: Figures):
+    """The measurement bridge's transient (electrical.bridge_periods > 0)."""
+    t, drive, bearing = (run.array(f"/observables/bridge/{n}") for n in ("time", "drive", "bearing"))
+    if t is None or drive is None or bearing is None or not len(t):
+        return
+    b = run.s("electrical.bridge") or {}
+    fig, ax = plt.subplots(figsize=(7.5, 3.8), layout="constrained")
+    ax.plot(t * 1e3, drive, "-", color="0.5", lw=1.0, label="drive")
+    ax.plot(t * 1e3, bearing, "-", color="tab:blue", lw=1.2, label="bearing (inner ring)")
+    ax.set_xlabel("time t [ms]")
+    ax.set_ylabel("voltage [V]")
+    ax.set_title("Measurement bridge across the bearing")
+    _legend_below(ax)
+    caption = ("A sine source through the bridge resistor"
+               + (f" ({si(b.get('resistance_ohm'), 'Ω')})" if b.get("resistance_ohm") else "")
+               + " into the inner ring, from rest, on the network of the last sample (transient "
+               "analysis)" + (f"; the last period's amplitude {num(b.get('bearing_amplitude_V'))} V "
+                              f"at {num(b.get('bearing_phase_deg'))}°, the impedance predicts "
+                              f"{num(b.get('predicted_amplitude_V'))} V at "
+                              f"{num(b.get('predicted_phase_deg'))}°"
+                              if _finite(b.get("bearing_amplitude_V")) else "") + ". "
+               + run.describe())
+    figs.save(fig, "bridge", "Measurement bridge", caption)
+
+
 RUN_FIGURES = (fig_load_distribution, fig_load_distribution_time, fig_history, fig_model,
-               fig_resistance, fig_impedance, fig_spectrum, fig_von_mises)
+               fig_resistance, fig_impedance, fig_bridge, fig_spectrum, fig_von_mises)
 
 
 # ---------------------------------------------------------------------------------------

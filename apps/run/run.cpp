@@ -728,6 +728,35 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
       e["measurement_frequency_hz"] = el.lubrication.measurement_frequency;
       e.update(film_record.summary(el.statistics_from - 0.5 * plan.dt, Z));
     }
+    if (el.bridge.periods > 0 && !sample_times.empty()) {
+      // What a measurement bridge across the bearing would show, on the last sampled network.
+      const auto bridge_start = std::chrono::steady_clock::now();
+      try {
+        const coupling::BridgeSignal b = circuit->bridge_transient(el.bridge);
+        const double bridge_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - bridge_start).count();
+        file.write_dataset("/observables/bridge/time", b.time, {b.time.size()});
+        file.write_dataset("/observables/bridge/drive", b.drive, {b.drive.size()});
+        file.write_dataset("/observables/bridge/bearing", b.bearing, {b.bearing.size()});
+        file.set_attribute("/observables/bridge", "meaning",
+                           "a sine source through the bridge resistor into the inner ring, from "
+                           "rest, on the network of the last sample: time [s], drive and "
+                           "bearing (inner ring) voltages [V]");
+        file.set_attribute("/observables/bridge", "resistance_ohm", el.bridge.resistance);
+        e["bridge"] = {{"resistance_ohm", el.bridge.resistance},
+                       {"amplitude_V", el.bridge.amplitude},
+                       {"frequency_hz", el.bridge.frequency},
+                       {"periods", el.bridge.periods},
+                       {"at_s", sample_times.back()},
+                       {"bearing_amplitude_V", b.amplitude},
+                       {"bearing_phase_deg", b.phase_deg},
+                       {"predicted_amplitude_V", b.predicted_amplitude},
+                       {"predicted_phase_deg", b.predicted_phase_deg},
+                       {"solve_s", bridge_s}};
+      } catch (const std::exception& x) {
+        e["bridge"] = {{"error", x.what()}};
+      }
+    }
     summary["electrical"] = e;
     if (options.final_netlist && !sample_times.empty()) {
       std::ostringstream title;

@@ -295,6 +295,21 @@ RunPlan plan_run(const Scene& scene) {
   require(std::cos(el.spot_angle) < 1.0 - 1e-12, "electrical.spot_angle",
           "must not be 0 (the spots would coincide)", scene.number("electrical.spot_angle"));
   require(el.spectrum_peaks >= 0, "electrical.spectrum_peaks", "must be >= 0", el.spectrum_peaks);
+  el.bridge.periods = int(scene.integer("electrical.bridge_periods"));
+  el.bridge.resistance = scene.number("electrical.bridge_resistance");
+  el.bridge.amplitude = scene.number("electrical.bridge_amplitude");
+  el.bridge.frequency = scene.number("electrical.measurement_frequency");
+  el.bridge.points_per_period = 100;
+  require(el.bridge.periods >= 0 && el.bridge.periods <= 1000, "electrical.bridge_periods",
+          "must be in [0, 1000]", el.bridge.periods);
+  if (el.bridge.periods > 0) {
+    require(el.bridge.resistance > 0.0 && std::isfinite(el.bridge.resistance),
+            "electrical.bridge_resistance", "must be positive", el.bridge.resistance);
+    require(std::isfinite(el.bridge.amplitude), "electrical.bridge_amplitude", "must be finite",
+            el.bridge.amplitude);
+    require(el.bridge.frequency > 0.0 && std::isfinite(el.bridge.frequency),
+            "electrical.measurement_frequency", "must be positive", el.bridge.frequency);
+  }
   el.lubricated = scene.string("lubrication.model") == "film";
   if (el.lubricated) read_lubrication(scene, el.lubrication);
   if (el.enabled) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "coupling/bearing_circuit.hpp"
 #include "coupling/lubrication.hpp"
 #include "mechanics/packing.hpp"
 #include "mechanics/rigid_bearing.hpp"
@@ -34,6 +35,7 @@ struct ElectricalPlan {
   // lubrication.model = "film": the lubricated contacts (measurement frequency included).
   bool lubricated = false;
   coupling::LubricationSettings lubrication;
+  coupling::BridgeSettings bridge;  // periods = 0: no bridge transient
 };
 
 struct RunPlan {

@@ -137,6 +137,14 @@ std::vector<KeySpec> make_keys() {
       {"electrical.measurement_frequency", K::number, "1000.0", "Hz",
        "With lubrication.model = film: the frequency at which the impedance (magnitude, phase) "
        "is measured (the probe's AC current)."},
+      {"electrical.bridge_periods", K::integer, "0", "-",
+       "After the run: this many periods of a measurement bridge on the last sampled network (a "
+       "sine of electrical.bridge_amplitude at electrical.measurement_frequency through "
+       "electrical.bridge_resistance into the inner ring; a transient analysis, IDA in the "
+       "native backend); 0: none."},
+      {"electrical.bridge_resistance", K::number, "1e6", "Ω",
+       "The bridge's arm in series with the bearing."},
+      {"electrical.bridge_amplitude", K::number, "1.0", "V", "Amplitude of the bridge's sine."},
       {"electrical.netlists_from", K::number, "0.0", "s",
        "With run --netlists DIR: first sample time written as a netlist."},
       {"electrical.netlists_to", K::number, "1e30", "s",

@@ -71,6 +71,13 @@ TEST(Lubricated6208, FullFilmAt500RadPerSecond) {
   // |Z| ≈ 1/(ωC) at 1 kHz: megaohms.
   EXPECT_NEAR(e["impedance_ohm"].get<double>() * 2 * M_PI * 1000.0 * C, 1.0, 0.1);
   EXPECT_GT(e["R_mean_ohm"].get<double>(), 1e6);  // the DC resistance is the oil's
+  // The scene's measurement bridge (IDA transient on the last network) settles on Z/(Z + R).
+  const json& bridge = e["bridge"];
+  EXPECT_NEAR(
+      bridge["bearing_amplitude_V"].get<double>() / bridge["predicted_amplitude_V"].get<double>(),
+      1.0, 1e-4);
+  EXPECT_NEAR(bridge["bearing_phase_deg"].get<double>(),
+              bridge["predicted_phase_deg"].get<double>(), 0.01);
 
   const auto file = bearingsim::output::H5File::open_read_only(
       fs::path(s["_out"].get<std::string>()) / "results.h5");
@@ -83,6 +90,8 @@ TEST(Lubricated6208, FullFilmAt500RadPerSecond) {
   EXPECT_EQ(regime.shape, (bearingsim::output::Shape{samples, 9, 2}));
   EXPECT_EQ(file.read_double_dataset("/observables/capacitance/value").shape,
             (bearingsim::output::Shape{samples}));
+  EXPECT_EQ(file.read_double_dataset("/observables/bridge/bearing").shape,
+            (bearingsim::output::Shape{501}));  // 5 periods of 100 points, and t = 0
 }
 
 // At 5 rad/s the film is thinner than the roughness: metallic contact, about an ohm.

@@ -235,3 +235,32 @@ TEST(LubricatedCircuit, NativeAndNgspiceAgreeOnTheImpedance) {
     EXPECT_NEAR(b.resistance / a.resistance, 1.0, 1e-6) << w;
   }
 }
+
+// A measurement bridge (1 V, 1 kHz through 5 MΩ) on the full-film ball (|Z| ≈ 5.5 MΩ): after
+// the start-up (τ ≈ 5 MΩ·29 pF = 0.15 ms, decayed over 10 periods) the bearing's voltage is
+// the divider Z/(Z + R) of its impedance, by IDA as by ngspice's tran.
+TEST(LubricatedCircuit, BridgeTransientSettlesOnTheImpedanceDivider) {
+  BearingCircuit c = film_circuit("native", oil());
+  c.sample(kContacts, OneBall(500.0).kinematics(), 0, 0.0);
+  BridgeSettings bridge;
+  bridge.resistance = 5e6;
+  bridge.periods = 10;
+  bridge.points_per_period = 50;
+  const BridgeSignal native = c.bridge_transient(bridge);
+  EXPECT_NEAR(native.amplitude / native.predicted_amplitude, 1.0, 1e-4);
+  EXPECT_NEAR(native.phase_deg, native.predicted_phase_deg, 0.01);
+  EXPECT_GT(native.predicted_amplitude, 0.5);
+  EXPECT_LT(native.predicted_amplitude, 1.0);
+  auto ngspice = electrics::make_backend("ngspice");
+  const BridgeSignal spice = c.bridge_transient(bridge, ngspice.get());
+  ASSERT_EQ(spice.bearing.size(), native.bearing.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < native.bearing.size(); ++k)
+    worst = std::max(worst, std::abs(native.bearing[k] - spice.bearing[k]));
+  EXPECT_LT(worst / native.amplitude, 1e-5);
+  std::printf(
+      "bridge: amplitude %.6g V (predicted %.6g), phase %.4f deg (predicted %.4f); "
+      "native vs ngspice tran %.2g of the amplitude\n",
+      native.amplitude, native.predicted_amplitude, native.phase_deg, native.predicted_phase_deg,
+      worst / native.amplitude);
+}
