@@ -126,15 +126,25 @@ std::vector<std::string> netlist_lines(const Network& network, const NetlistOpti
       card += "dc " + spice_number(e.value) + " ac " + spice_number(e.ac_magnitude) + " " +
               spice_number(e.ac_phase_deg);
       const Waveform& w = e.waveform;
+      // " name(v1 v2 ...)", appended piece by piece.
+      auto append_function = [&card](const char* name, std::initializer_list<double> values) {
+        card += ' ';
+        card += name;
+        card += '(';
+        bool first = true;
+        for (double v : values) {
+          if (!first) card += ' ';
+          card += spice_number(v);
+          first = false;
+        }
+        card += ')';
+      };
       if (w.kind == Waveform::Kind::sine)
-        card += " sin(" + spice_number(w.offset) + " " + spice_number(w.amplitude) + " " +
-                spice_number(w.frequency) + " " + spice_number(w.delay) + " " +
-                spice_number(w.damping) + ")";
-      else if (w.kind == Waveform::Kind::pulse)
-        card += " pulse(" + spice_number(w.initial) + " " + spice_number(w.pulsed) + " " +
-                spice_number(w.delay) + " " + spice_number(w.rise) + " " + spice_number(w.fall) +
-                " " + spice_number(w.width) +
-                (w.period > 0.0 ? " " + spice_number(w.period) : std::string()) + ")";
+        append_function("sin", {w.offset, w.amplitude, w.frequency, w.delay, w.damping});
+      else if (w.kind == Waveform::Kind::pulse && w.period > 0.0)
+        append_function("pulse", {w.initial, w.pulsed, w.delay, w.rise, w.fall, w.width, w.period});
+      else if (w.kind == Waveform::Kind::pulse)  // once: SPICE's default period (tstop)
+        append_function("pulse", {w.initial, w.pulsed, w.delay, w.rise, w.fall, w.width});
     }
     lines.push_back(std::move(card));
   }

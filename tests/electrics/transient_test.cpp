@@ -73,6 +73,11 @@ TEST(Transient, NativeRcStepResponseMatchesTheClosedForm) {
   }
   EXPECT_LT(worst, 1e-6);
   EXPECT_NEAR(s.voltage(s.time.size() - 1, net.node("cap")), 1 - std::exp(-5.0), 1e-3);
+  // ngspice's PULSE, on the same grid.
+  const TransientSolution spice =
+      make_backend("ngspice")->solve_transient(net, {.stop_time = 5e-3, .step = 5e-5});
+  EXPECT_LT(worst_over_scale(s, spice), 1e-5);
+  EXPECT_NE(write_netlist(net).find("pulse(0 1 0 1e-05 1e-05 1)"), std::string::npos);
 }
 
 TEST(Transient, SourcesMustStartAtZero) {
