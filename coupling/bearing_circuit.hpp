@@ -9,13 +9,16 @@
 #pragma once
 
 #include <cmath>
+#include <complex>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "coupling/conduction_law.hpp"
 #include "coupling/contact_spots.hpp"
+#include "coupling/lubrication.hpp"
 #include "electrics/backend.hpp"
 #include "electrics/network.hpp"
 
@@ -41,25 +44,77 @@ struct ElectricalSample {
   int conducting_balls = 0;
   std::vector<double> ball_resistance;  // [Ω] per ball, +inf when it does not conduct
   bool open() const { return !std::isfinite(resistance); }
+
+  // Lubricated contacts only (BearingCircuit with a FilmModel); empty or zero otherwise.
+  // `resistance` is then the DC resistance (capacitors open: the film's resistance in full
+  // film) and `impedance` the one at the measurement frequency, (+inf, 0) when open.
+  bool lubricated = false;
+  std::complex<double> impedance{0.0, 0.0};  // [Ω]
+  double capacitance = 0.0;  // [F] Im(1/Z)/ω: the bearing's capacitance at that frequency
+  // Per ball and race, index 2·ball + race (race 0 = outer, 1 = inner as in mechanics):
+  std::vector<double> lambda;  // Λ; NaN for an unloaded contact
+  std::vector<int> regime;     // Regime as an int; -1 for an unloaded (open) contact
+};
+
+// The lubricated contacts' model: the settings and the two races' contact geometry.
+struct FilmModel {
+  LubricationSettings settings;
+  ContactGeometry inner, outer;
+};
+
+// A measurement bridge across the bearing: a sine voltage source of `amplitude` at
+// `frequency` driving the inner ring through `resistance`, the outer ring grounded, from rest
+// for `periods` periods at `points_per_period` (a transient analysis of the backend).
+struct BridgeSettings {
+  double resistance = 1e6;    // [Ω]
+  double amplitude = 1.0;     // [V]
+  double frequency = 1000.0;  // [Hz]
+  int periods = 5;
+  int points_per_period = 200;
+};
+struct BridgeSignal {
+  std::vector<double> time, drive, bearing;  // [s], [V] source and inner ring (bearing) voltage
+  // The bearing voltage's fundamental over the last period (Fourier projection), against
+  // the drive's phase; and what the impedance predicts for the steady state, Z/(Z + R).
+  double amplitude = 0.0, phase_deg = 0.0;
+  double predicted_amplitude = 0.0, predicted_phase_deg = 0.0;
 };
 
 class BearingCircuit {
  public:
+  // Dry contacts (the paper's): one element set per ball, as the conduction law builds it.
   BearingCircuit(int balls, std::unique_ptr<ConductionLaw> law,
                  std::unique_ptr<electrics::Backend> backend, SpotCalculator spots);
+  // Lubricated contacts: per ball a node between two contacts, each a resistor in parallel
+  // with a capacitor whose values follow the contact's regime (lubricated_contact); the law
+  // gives the metallic part (contact_resistances). The probe carries 1 A DC and 1 A AC.
+  BearingCircuit(int balls, std::unique_ptr<ConductionLaw> law,
+                 std::unique_ptr<electrics::Backend> backend, SpotCalculator spots, FilmModel film);
 
   // One sample from the micro-contacts of the current mechanical state. Backend failures
-  // throw electrics::BackendError naming the backend.
+  // throw electrics::BackendError naming the backend. Lubricated contacts need the
+  // kinematics (entrainment speeds); dry ones ignore them.
   ElectricalSample sample(std::span<const mechanics::MicroContact> contacts, long long step,
                           double time);
+  ElectricalSample sample(std::span<const mechanics::MicroContact> contacts,
+                          const BearingKinematics& kinematics, long long step, double time);
+  bool lubricated() const { return film_.has_value(); }
+  // The contacts of the last lubricated sample, index 2·ball + race.
+  const std::vector<LubricatedContact>& contacts() const { return film_contacts_; }
 
   const electrics::Network& network() const { return network_; }
   electrics::NodeId inner_node() const { return inner_; }
   const ConductionLaw& law() const { return *law_; }
   electrics::Backend& backend() { return *backend_; }
   const std::vector<BallSpots>& spots() const { return spots_; }
-  // A standalone SPICE netlist of the network as last sampled; `ngspice -b` prints R.
+  // A standalone SPICE netlist of the network as last sampled; `ngspice -b` prints R (|Z|
+  // and phase with lubricated contacts).
   std::string netlist(const std::string& title) const;
+  // The network as last sampled under a measurement bridge, solved by `backend`'s transient
+  // analysis (the sampling backend's own if null). The prediction needs a lubricated circuit's
+  // impedance at the bridge's frequency, computed here by an AC solve.
+  BridgeSignal bridge_transient(const BridgeSettings& bridge,
+                                electrics::Backend* backend = nullptr) const;
 
  private:
   int balls_;
@@ -68,8 +123,17 @@ class BearingCircuit {
   SpotCalculator calculator_;
   electrics::Network network_;
   electrics::NodeId inner_ = 0;
+  std::size_t probe_ = 0;  // the probe source's element index
   std::vector<BallSpots> spots_;
   electrics::DcSolution solution_;  // of the last solve, its storage reused by the next
+  // Lubricated contacts: the model, per ball and race the resistor and capacitor indices
+  // (2·ball + race), the contacts of the last sample and the loads' work array.
+  std::optional<FilmModel> film_;
+  std::vector<std::size_t> film_resistor_, film_capacitor_;
+  std::vector<LubricatedContact> film_contacts_;
+  std::vector<double> contact_load_;
+  ElectricalSample sample_film(std::span<const mechanics::MicroContact> contacts,
+                               const BearingKinematics& kinematics, long long step, double time);
 };
 
 // One-sided amplitude spectrum of a uniformly sampled signal: mean removed, Hann window,

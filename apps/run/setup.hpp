@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "coupling/bearing_circuit.hpp"
+#include "coupling/lubrication.hpp"
 #include "mechanics/integrator.hpp"
 #include "mechanics/packing.hpp"
 #include "mechanics/rigid_bearing.hpp"
@@ -32,6 +34,10 @@ struct ElectricalPlan {
   int spectrum_peaks = 5;
   double statistics_from = 0.0;                    // [s], resolved (never negative)
   double netlists_from = 0.0, netlists_to = 1e30;  // [s]
+  // lubrication.model = "film": the lubricated contacts (measurement frequency included).
+  bool lubricated = false;
+  coupling::LubricationSettings lubrication;
+  coupling::BridgeSettings bridge;  // periods = 0: no bridge transient
 };
 
 struct RunPlan {
