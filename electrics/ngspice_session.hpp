@@ -81,18 +81,26 @@ class NgspiceSession {
     }
   }
 
-  // Every vector of the current plot, by ngspice's name ("a", "v1#branch", "frequency"),
-  // first point only; throws unless the current plot's name starts with `plot_type`
-  // ("op", "ac"), which keeps a failed analysis from reading stale or constant vectors.
-  std::map<std::string, std::complex<double>> current_plot_vectors(const std::string& plot_type) {
+  // The current plot's name and its vectors' names; throws unless the plot's name starts
+  // with `plot_type`, which keeps a failed analysis from reading stale vectors.
+  std::pair<std::string, std::vector<std::string>> current_plot_names(
+      const std::string& plot_type) {
     check_alive();
     const char* current = ngSpice_CurPlot();
-    const std::string plot = current ? current : "";
+    std::string plot = current ? current : "";
     if (plot.rfind(plot_type, 0) != 0)
       fail("the analysis produced no '" + plot_type + "' plot (current plot: '" + plot + "')");
     std::vector<std::string> names;
     for (char** name = ngSpice_AllVecs(const_cast<char*>(plot.c_str())); name && *name; ++name)
       names.emplace_back(*name);
+    return {std::move(plot), std::move(names)};
+  }
+
+  // Every vector of the current plot, by ngspice's name ("a", "v1#branch", "frequency"),
+  // first point only; throws unless the current plot's name starts with `plot_type`
+  // ("op", "ac"), which keeps a failed analysis from reading stale or constant vectors.
+  std::map<std::string, std::complex<double>> current_plot_vectors(const std::string& plot_type) {
+    const auto [plot, names] = current_plot_names(plot_type);
     std::map<std::string, std::complex<double>> vectors;
     for (const std::string& name : names) {
       std::string qualified = plot + "." + name;
@@ -108,14 +116,7 @@ class NgspiceSession {
   // Every real vector of the current plot, all its points ("time", "a", "v1#branch"), for
   // a transient; throws unless the current plot's name starts with `plot_type` ("tran").
   std::map<std::string, std::vector<double>> current_plot_series(const std::string& plot_type) {
-    check_alive();
-    const char* current = ngSpice_CurPlot();
-    const std::string plot = current ? current : "";
-    if (plot.rfind(plot_type, 0) != 0)
-      fail("the analysis produced no '" + plot_type + "' plot (current plot: '" + plot + "')");
-    std::vector<std::string> names;
-    for (char** name = ngSpice_AllVecs(const_cast<char*>(plot.c_str())); name && *name; ++name)
-      names.emplace_back(*name);
+    const auto [plot, names] = current_plot_names(plot_type);
     std::map<std::string, std::vector<double>> series;
     for (const std::string& name : names) {
       std::string qualified = plot + "." + name;

@@ -153,6 +153,10 @@ class RigidBearing final : public BearingModel, public OdeModel {
   template <class Law, bool kFriction, bool kDamping, bool kRecord, bool kOde = false>
   void forces(const Law& law);
   std::size_t ode_body_size() const { return std::size_t(8 * geometry_.balls + 4); }
+  // Normalised gaps (d² − r_sum²)/r_sum², < 0 when overlapping: ball and race slot s (cs,
+  // sn: the shaft's angle), ball and its cage element on side 0 (b − 1) or 1 (b).
+  double slot_gap(int race, int ball, int s, double cs, double sn) const;
+  double cage_gap(int ball, int side) const;
   template <class Law>
   double potential_energy(const Law& law) const;
   void select_kernels();

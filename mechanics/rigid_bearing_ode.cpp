@@ -23,6 +23,25 @@ double normalised_gap(double dx, double dy, double rsum) {
 
 }  // namespace
 
+double RigidBearing::slot_gap(int race, int ball, int s, double cs, double sn) const {
+  const Race& r = races_[race];
+  double px = r.local_x[s], py = r.local_y[s];
+  if (race == inner_race) {  // the inner ring's particles turn and move with the shaft
+    const double lx = px, ly = py;
+    px = shaft_x_ + cs * lx - sn * ly;
+    py = shaft_y_ + sn * lx + cs * ly;
+  }
+  return normalised_gap(ball_x_[ball] - px, ball_y_[ball] - py, ball_radius_ + r.radius[s]);
+}
+
+double RigidBearing::cage_gap(int ball, int side) const {
+  const int Z = geometry_.balls;
+  const int c = side == 0 ? (ball + Z - 1) % Z : ball;
+  const double cx = pitch_radius_ * std::cos(cage_psi_[c]);
+  const double cy = pitch_radius_ * std::sin(cage_psi_[c]);
+  return normalised_gap(ball_x_[ball] - cx, ball_y_[ball] - cy, ball_radius_ + cage_radius_);
+}
+
 void RigidBearing::ode_set_state(double t, std::span<const double> y) {
   const int Z = geometry_.balls;
   const double* p = y.data();
@@ -105,33 +124,21 @@ std::size_t RigidBearing::ode_prepare() {
   const bool friction = config_.effects.friction;
   const double cs = std::cos(shaft_angle_), sn = std::sin(shaft_angle_);
   for (int race = 0; race < 2; ++race) {
-    const Race& r = races_[race];
     for (int b = 0; b < Z; ++b) {
       NeighbourList& list = lists_[race][b];
       list.ode_index.assign(list.slot.size(), -1);
       for (std::size_t k = 0; k < list.slot.size(); ++k) {
         const int s = list.slot[k];
-        double px = r.local_x[s], py = r.local_y[s];
-        if (race == inner_race) {
-          const double lx = px, ly = py;
-          px = shaft_x_ + cs * lx - sn * ly;
-          py = shaft_y_ + sn * lx + cs * ly;
-        }
-        const double gap =
-            normalised_gap(ball_x_[b] - px, ball_y_[b] - py, ball_radius_ + r.radius[s]);
+        const double gap = slot_gap(race, b, s, cs, sn);
         // Without friction a closed contact has no state, but it still counts as closed
-        // for the root functions: mark it with the body size (never read as a spring).
+        // for the root functions: −2 marks it (never read as a spring).
         if (gap < 0.0) list.ode_index[k] = friction ? next++ : -2;
       }
     }
   }
   for (int b = 0; b < Z; ++b)
     for (int side = 0; side < 2; ++side) {
-      const int c = side == 0 ? (b + Z - 1) % Z : b;
-      const double cx = pitch_radius_ * std::cos(cage_psi_[c]);
-      const double cy = pitch_radius_ * std::sin(cage_psi_[c]);
-      const double gap =
-          normalised_gap(ball_x_[b] - cx, ball_y_[b] - cy, ball_radius_ + cage_radius_);
+      const double gap = cage_gap(b, side);
       cage_ode_index_[b][side] = (friction && config_.effects.cage && gap < 0.0) ? next++ : -1;
     }
   ode_size_ = std::size_t(next);
@@ -171,20 +178,12 @@ void RigidBearing::ode_roots(double t, std::span<const double> y, std::span<doub
   ode_set_state(t, y.first(ode_body_size()));
   const double cs = std::cos(shaft_angle_), sn = std::sin(shaft_angle_);
   for (int race = 0; race < 2; ++race) {
-    const Race& r = races_[race];
     for (int b = 0; b < Z; ++b) {
       const NeighbourList& list = lists_[race][b];
       double smallest_open = 1.0, largest_closed = -1.0;
       for (std::size_t k = 0; k < list.slot.size(); ++k) {
         const int s = list.slot[k];
-        double px = r.local_x[s], py = r.local_y[s];
-        if (race == inner_race) {
-          const double lx = px, ly = py;
-          px = shaft_x_ + cs * lx - sn * ly;
-          py = shaft_y_ + sn * lx + cs * ly;
-        }
-        const double gap =
-            normalised_gap(ball_x_[b] - px, ball_y_[b] - py, ball_radius_ + r.radius[s]);
+        const double gap = slot_gap(race, b, s, cs, sn);
         if (list.ode_index[k] == -1)
           smallest_open = std::min(smallest_open, gap);
         else
@@ -196,14 +195,8 @@ void RigidBearing::ode_roots(double t, std::span<const double> y, std::span<doub
   }
   for (int b = 0; b < Z; ++b)
     for (int side = 0; side < 2; ++side) {
-      const int c = side == 0 ? (b + Z - 1) % Z : b;
-      const double cx = pitch_radius_ * std::cos(cage_psi_[c]);
-      const double cy = pitch_radius_ * std::sin(cage_psi_[c]);
       // Without the cage its contacts never change anything: a root that never comes.
-      g[std::size_t(4 * Z + 2 * b + side)] =
-          config_.effects.cage
-              ? normalised_gap(ball_x_[b] - cx, ball_y_[b] - cy, ball_radius_ + cage_radius_)
-              : 1.0;
+      g[std::size_t(4 * Z + 2 * b + side)] = config_.effects.cage ? cage_gap(b, side) : 1.0;
     }
 }
 

@@ -40,4 +40,18 @@ inline Packing particle_under_each_ball(double R, double a, bool outer_ring, int
   return p;
 }
 
+// The energy-conservation system: no load, no friction, no damping, one layer of disks per
+// race, and balls sent rattling between the races (they push the cage and the shaft).
+inline RigidBearing rattling_bearing(RigidBearingConfig config) {
+  config.effects.friction = false;
+  config.effects.damping = false;
+  config.drive.load_y = 0.0;
+  const auto& g = config.geometry;
+  RigidBearing bearing(config, race_layer(g.outer_race_radius, 1.1e-4, true),
+                       race_layer(g.inner_race_radius, 1.1e-4, false, 0.3));
+  for (int b = 0; b < g.balls; ++b)
+    bearing.set_ball_velocity(b, 0.05 * std::cos(1.3 * b), 0.05 * std::sin(2.1 * b), 0.0);
+  return bearing;
+}
+
 }  // namespace bearingsim::mechanics::testing

@@ -58,15 +58,7 @@ TEST(Cvode, SettlesOnTheDiscreteRigidRingTheory) {
 // Worst relative energy error over 200 µs of balls rattling between the races, at a
 // tolerance; and how many contact events CVODE went through.
 std::pair<double, double> energy_error(double rtol, double atol) {
-  auto config = paper_6208();
-  config.effects.friction = false;
-  config.effects.damping = false;
-  config.drive.load_y = 0.0;
-  const auto& g = config.geometry;
-  RigidBearing bearing(config, race_layer(g.outer_race_radius, 1.1e-4, true),
-                       race_layer(g.inner_race_radius, 1.1e-4, false, 0.3));
-  for (int b = 0; b < 9; ++b)
-    bearing.set_ball_velocity(b, 0.05 * std::cos(1.3 * b), 0.05 * std::sin(2.1 * b), 0.0);
+  RigidBearing bearing = rattling_bearing(paper_6208());
   CvodeOptions options;
   options.relative_tolerance = rtol;
   options.absolute_tolerance = atol;

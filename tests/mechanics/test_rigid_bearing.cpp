@@ -78,16 +78,7 @@ TEST(RigidBearing, HertzLawMatchesItsOwnRigidRingTheory) {
 }
 
 TEST(RigidBearing, UndampedFrictionlessSystemConservesEnergy) {
-  auto config = static_config(ContactLawKind::linear, 1.0);
-  config.effects.friction = false;
-  config.effects.damping = false;
-  config.drive.load_y = 0.0;
-  const auto& g = config.geometry;
-  RigidBearing bearing(config, race_layer(g.outer_race_radius, 1.1e-4, true),
-                       race_layer(g.inner_race_radius, 1.1e-4, false, 0.3));
-  // Balls rattle between the races and push the cage elements and the shaft around.
-  for (int b = 0; b < 9; ++b)
-    bearing.set_ball_velocity(b, 0.05 * std::cos(1.3 * b), 0.05 * std::sin(2.1 * b), 0.0);
+  RigidBearing bearing = rattling_bearing(static_config(ContactLawKind::linear, 1.0));
   VerletIntegrator verlet;
   const double dt = 2e-9;
   ASSERT_LT(dt, bearing.critical_time_step());
