@@ -19,6 +19,9 @@ class Integrator {
   virtual std::string name() const = 0;
   virtual void init(BearingModel& system, double dt) = 0;
   virtual void step(BearingModel& system) = 0;
+  // Throws std::invalid_argument when this integrator cannot integrate the system (checked
+  // before a run writes anything).
+  virtual void check(const BearingModel& /*system*/) const {}
   // An explicit scheme is bounded by the system's critical step; an adaptive one is not
   // (its dt is only where the run looks at the state).
   virtual bool is_explicit() const { return true; }
@@ -53,6 +56,7 @@ class CvodeIntegrator final : public Integrator {
   void init(BearingModel& system, double dt) override;
   void step(BearingModel& system) override;
   bool is_explicit() const override { return false; }
+  void check(const BearingModel& system) const override;
   void set_coupling_window(long long steps) override { window_steps_ = steps; }
   std::vector<std::pair<std::string, double>> counters() const override;
 
