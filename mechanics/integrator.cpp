@@ -22,11 +22,14 @@ void VerletIntegrator::step(BearingModel& system) {
   system.count_step();
 }
 
+void CvodeIntegrator::check(const BearingModel& system) const {
+  if (dynamic_cast<const OdeModel*>(&system) == nullptr)
+    throw std::invalid_argument("cvode integrates rigid rings only (their ODE form); use verlet");
+}
+
 void CvodeIntegrator::init(BearingModel& system, double dt) {
+  check(system);
   ode_ = dynamic_cast<OdeModel*>(&system);
-  if (ode_ == nullptr)
-    throw std::invalid_argument(
-        "the cvode integrator needs a model with an ODE form (rigid rings)");
   dt_ = dt;
   start_time_ = system.time();
   start_step_ = system.steps();

@@ -239,6 +239,11 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   const std::size_t outer_n = rings.outer.size(), inner_n = rings.inner.size();
   std::unique_ptr<mechanics::BearingModel> bearing_ptr = make_bearing_model(plan, std::move(rings));
   mechanics::BearingModel& bearing = *bearing_ptr;
+  try {
+    integrator->check(bearing);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(std::string("time.integrator: ") + e.what());
+  }
   const double dt_critical = bearing.critical_time_step();
   if (integrator->is_explicit() && plan.dt > dt_critical) {
     std::ostringstream os;
