@@ -178,9 +178,11 @@ void BondedBody::select_kernels() {
   }
   if (settings_.global_damping > 0) {
     kick_drift_ = &BondedBody::kick_drift<true>;
+    kick_only_ = &BondedBody::kick_only<true>;
     gather_kick_ = &BondedBody::gather_kick<true>;
   } else {
     kick_drift_ = &BondedBody::kick_drift<false>;
+    kick_only_ = &BondedBody::kick_only<false>;
     gather_kick_ = &BondedBody::gather_kick<false>;
   }
 }
@@ -365,6 +367,69 @@ void BondedBody::gather_kick(double h2, double h1, double dt) {
     vx_[i] = vxi;
     vy_[i] = vyi;
     w_[i] = wi;
+  }
+}
+
+template <bool kGlobalDamping>
+void BondedBody::kick_only(double h) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
+  const double ch = settings_.global_damping * h;
+  BONDED_OMP("omp for schedule(static)")
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    vx_[i] = kicked<kGlobalDamping>(vx_[i], fx_[i], inv_mx_[i], h, ch);
+    vy_[i] = kicked<kGlobalDamping>(vy_[i], fy_[i], inv_my_[i], h, ch);
+    w_[i] = kicked<kGlobalDamping>(w_[i], tq_[i], inv_j_[i], h, ch);
+  }
+}
+
+void BondedBody::kick(double h) {
+  const int nt = threads();
+  BONDED_OMP("omp parallel num_threads(nt)") {
+    (this->*kick_only_)(h);
+  }
+  (void)nt;
+}
+
+void BondedBody::kick_and_drift(double h, double dt) {
+  const int nt = threads();
+  BONDED_OMP("omp parallel num_threads(nt)") {
+    (this->*kick_drift_)(h, dt);
+  }
+  (void)nt;
+  forces_stale_ = true;
+}
+
+void BondedBody::drift(double dt) {
+  const int nt = threads();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
+  BONDED_OMP("omp parallel for num_threads(nt) schedule(static)")
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    x_[i] += vx_[i] * dt;
+    y_[i] += vy_[i] * dt;
+    th_[i] += w_[i] * dt;
+    turn(co_[i], si_[i], w_[i] * dt);
+  }
+  (void)nt;
+  forces_stale_ = true;
+}
+
+void BondedBody::add_bond_virial(std::span<double> sxx, std::span<double> sxy,
+                                 std::span<double> syx, std::span<double> syy) const {
+  for (std::size_t b = 0; b < bond_count(); ++b) {
+    const int i = bond_i_[b], j = bond_j_[b];
+    const double dx = x_[j] - x_[i], dy = y_[j] - y_[i];
+    const double share_i = radius_[i] / (radius_[i] + radius_[j]);
+    const double share_j = 1.0 - share_i;
+    const double fx = bond_fx_[b], fy = bond_fy_[b];  // on i; on j: minus
+    // i: r = share_i·d, f;  j: r = −share_j·d, −f: the same sign of f ⊗ d on both.
+    sxx[i] += fx * dx * share_i;
+    sxy[i] += fx * dy * share_i;
+    syx[i] += fy * dx * share_i;
+    syy[i] += fy * dy * share_i;
+    sxx[j] += fx * dx * share_j;
+    sxy[j] += fx * dy * share_j;
+    syx[j] += fy * dx * share_j;
+    syy[j] += fy * dy * share_j;
   }
 }
 

@@ -118,6 +118,42 @@ class BondedBody {
   void run(long long steps);
   void compute_forces();  // bond loads and resultants at the current state
 
+  // --- stepping by phases, for a model that adds its own loads (the elastic bearing) ----
+  // The same velocity Verlet, split so that contact forces can be added between
+  // compute_forces() and the second kick: kick(h), drift(dt), compute_forces(),
+  // add_force(...) for each contact, kick(h). Each pass is one parallel loop over the
+  // particles (bit-identical for any thread count). time() and steps() are not advanced.
+  void kick(double h);
+  void drift(double dt);
+  void kick_and_drift(double h, double dt);  // kick(h) then drift(dt), in one pass
+  // Adds to the resultant of the last force computation (a contact's load on particle i).
+  void add_force(std::size_t i, double fx, double fy, double torque) {
+    fx_[i] += fx;
+    fy_[i] += fy;
+    tq_[i] += torque;
+  }
+  // A prescribed pose and velocity (a particle carried by a rigid body): (c, s) =
+  // (cos θ, sin θ), given so that a caller moving many particles by one angle computes
+  // them once.
+  void set_driven_state(std::size_t i, double x, double y, double theta, double c, double s,
+                        double vx, double vy, double omega) {
+    x_[i] = x;
+    y_[i] = y;
+    th_[i] = theta;
+    co_[i] = c;
+    si_[i] = s;
+    vx_[i] = vx;
+    vy_[i] = vy;
+    w_[i] = omega;
+  }
+  // Σ f ⊗ r of each particle's bonds (Love–Weber numerator; r from the particle's centre to
+  // the bond's contact point, which divides the centre line in the ratio of the radii),
+  // from the bond loads of the last force computation, added to the 4 arrays (xx, xy, yx,
+  // yy: f_x r_y is xy). Not parallel: called at output times only.
+  void add_bond_virial(std::span<double> sxx, std::span<double> sxy, std::span<double> syx,
+                       std::span<double> syy) const;
+  bool is_fixed(std::size_t i) const { return inv_mx_[i] == 0.0 && inv_my_[i] == 0.0; }
+
   // Stable step of the explicit scheme, from a Gershgorin bound on the largest frequency
   // of the mass-scaled beam stiffness (every bond's 6×6 local matrix), reduced for the
   // bonds' damping ratio: 2/ω_max · (sqrt(1 + ζ²) − ζ).
@@ -129,6 +165,8 @@ class BondedBody {
   void bond_pass();
   template <bool kGlobalDamping>
   void kick_drift(double h, double dt);
+  template <bool kGlobalDamping>
+  void kick_only(double h);
   // Resultants, then the second half kick h2 and, when dt > 0, the next step's first
   // half kick h1 and drift (fused: one pass and one barrier less per step; the
   // arithmetic is the same as in separate passes).
@@ -160,6 +198,7 @@ class BondedBody {
   bool forces_stale_ = true;
   void (BondedBody::*bond_pass_)() = nullptr;
   void (BondedBody::*kick_drift_)(double, double) = nullptr;
+  void (BondedBody::*kick_only_)(double) = nullptr;
   void (BondedBody::*gather_kick_)(double, double, double) = nullptr;
 };
 

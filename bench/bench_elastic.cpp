@@ -1,0 +1,74 @@
+// Speed of the elastic bearing's whole step (mechanics/elastic_bearing.hpp): balls, cage,
+// shaft, and every ring and housing particle moved through the BearingModel interface by
+// the velocity Verlet integrator, under Fr = -6 kN at 500 rad/s. Default: the paper's
+// 6208 with 26,100 ring particles and a 1.7 mm housing (36,100 particles in all).
+//
+//   cmake --build build --target bench_elastic
+//   build/bin/bench_elastic [steps] [ring_particles] [threads]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+
+#include "mechanics/elastic_bearing.hpp"
+#include "mechanics/integrator.hpp"
+#include "mechanics/packing.hpp"
+
+using namespace bearingsim::mechanics;
+
+int main(int argc, char** argv) {
+  const long long steps = argc > 1 ? std::atoll(argv[1]) : 2000;
+  const int ring_particles = argc > 2 ? std::atoi(argv[2]) : 26100;
+  const int threads = argc > 3 ? std::atoi(argv[3]) : 0;
+  constexpr double pi = std::numbers::pi;
+  const BearingGeometry g;
+  const double housing = 0.0017;
+  const double Ro = g.outer_race_radius, Ri = g.inner_race_radius;
+  const double R1 = Ro + g.outer_ring_thickness + housing;
+  const double ring_outer = pi * (std::pow(Ro + g.outer_ring_thickness, 2) - Ro * Ro);
+  const double ring_inner = pi * (Ri * Ri - std::pow(Ri - g.inner_ring_thickness, 2));
+  const double density = ring_particles / (ring_outer + ring_inner);
+  PackingSpec outer, inner;
+  outer.region.inner_radius = Ro;
+  outer.region.outer_radius = R1;
+  outer.particle_count = int(std::lround(density * pi * (R1 * R1 - Ro * Ro)));
+  outer.seed = 1;
+  inner.region.inner_radius = Ri - g.inner_ring_thickness;
+  inner.region.outer_radius = Ri;
+  inner.particle_count = ring_particles - int(std::lround(density * ring_outer));
+  inner.seed = 2;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Packing po = load_or_generate_packing(outer, default_packing_cache_dir());
+  const Packing pi_ = load_or_generate_packing(inner, default_packing_cache_dir());
+  std::printf("packings: %zu + %zu particles, %.1f s (cached after the first run)\n", po.size(),
+              pi_.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+
+  ElasticBearingConfig c;
+  c.base.ball_material = {"steel", 210e9, 0.3, 7800, 5.8e7};
+  c.base.ring_material = c.base.ball_material;
+  c.base.cage_material = {"polyamide", 3e9, 0.4, 1140, 0};
+  c.base.drive.load_y = -6000.0;
+  c.base.drive.load_ramp = 2e-4;
+  c.base.drive.speed = 500.0;
+  c.elastic.housing_thickness = housing;
+  c.elastic.threads = threads;
+  ElasticBearing bearing(c, po, pi_);
+  const double particles = double(bearing.solid().size());
+  std::printf("%.0f particles, %zu bonds, %zu clamped, %zu on the shaft, critical step %.3g s\n",
+              particles, bearing.solid().bond_count(), bearing.clamped_particles(),
+              bearing.shaft_particles(), bearing.critical_time_step());
+  VerletIntegrator verlet;
+  verlet.init(bearing, 1e-8);
+  for (int s = 0; s < 100; ++s) verlet.step(bearing);  // warm-up
+  const auto t1 = std::chrono::steady_clock::now();
+  for (long long s = 0; s < steps; ++s) verlet.step(bearing);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  const double rate = particles * double(steps) / wall;
+  std::printf(
+      "threads %d  %lld steps  %.3f s  %.1f M particle-steps/s  (%.1f ns/particle-step, %.0f "
+      "us/step)\n",
+      threads, steps, wall, rate * 1e-6, 1e9 / rate, 1e6 * wall / steps);
+  return 0;
+}
