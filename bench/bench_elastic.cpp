@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
+#include <string>
 
 #include "mechanics/elastic_bearing.hpp"
 #include "mechanics/integrator.hpp"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   const long long steps = argc > 1 ? std::atoll(argv[1]) : 2000;
   const int ring_particles = argc > 2 ? std::atoi(argv[2]) : 26100;
   const int threads = argc > 3 ? std::atoi(argv[3]) : 0;
+  const double dt = argc > 4 ? std::atof(argv[4]) : 1e-8;
   constexpr double pi = std::numbers::pi;
   const BearingGeometry g;
   const double housing = 0.0017;
@@ -52,6 +54,7 @@ int main(int argc, char** argv) {
   c.base.drive.load_y = -6000.0;
   c.base.drive.load_ramp = 2e-4;
   c.base.drive.speed = 500.0;
+  c.base.drive.speed_ramp = 1e-4;  // from rest: a sudden 500 rad/s would be a shock
   c.elastic.housing_thickness = housing;
   c.elastic.threads = threads;
   ElasticBearing bearing(c, po, pi_);
@@ -59,8 +62,11 @@ int main(int argc, char** argv) {
   std::printf("%.0f particles, %zu bonds, %zu clamped, %zu on the shaft, critical step %.3g s\n",
               particles, bearing.solid().bond_count(), bearing.clamped_particles(),
               bearing.shaft_particles(), bearing.critical_time_step());
+  std::printf("unbonded disks left out: %zu\n", bearing.unbonded_dropped());
+  std::printf("bonds alone: Gershgorin bound %.3g s, spectral (power iteration) %.3g s\n",
+              bearing.solid().critical_time_step(), bearing.solid().spectral_time_step());
   VerletIntegrator verlet;
-  verlet.init(bearing, 1e-8);
+  verlet.init(bearing, dt);
   for (int s = 0; s < 100; ++s) verlet.step(bearing);  // warm-up
   const auto t1 = std::chrono::steady_clock::now();
   for (long long s = 0; s < steps; ++s) verlet.step(bearing);
@@ -70,5 +76,11 @@ int main(int argc, char** argv) {
       "threads %d  %lld steps  %.3f s  %.1f M particle-steps/s  (%.1f ns/particle-step, %.0f "
       "us/step)\n",
       threads, steps, wall, rate * 1e-6, 1e9 / rate, 1e6 * wall / steps);
+  bearing.request_recording();
+  bearing.compute_forces();
+  const auto e = bearing.energy();
+  const std::string state = bearing.check_state();
+  std::printf("dt %.3g s: t = %.3g s, kinetic %.4g J, elastic %.4g J, state: %s\n", dt,
+              bearing.time(), e.kinetic, e.potential, state.empty() ? "ok" : state.c_str());
   return 0;
 }

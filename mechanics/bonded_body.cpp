@@ -502,6 +502,72 @@ double BondedBody::critical_time_step() const {
   return 2.0 / std::sqrt(lambda) * (std::sqrt(1.0 + zeta * zeta) - zeta);
 }
 
+double BondedBody::spectral_time_step(int iterations) const {
+  const std::size_t n = size();
+  if (bond_count() == 0) return INFINITY;
+  BondedBody probe(*this);  // the state is perturbed on a copy
+  probe.settings_.bond_damping_ratio = 0.0;
+  probe.select_kernels();
+  probe.compute_forces();
+  const std::vector<double> f0x = probe.fx_, f0y = probe.fy_, f0t = probe.tq_;
+  // Scaled coordinates y = M^1/2 u; a fixed degree of freedom has inv mass 0 and stays 0.
+  std::vector<double> sx(n), sy(n), st(n), y(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    sx[i] = std::sqrt(inv_mx_[i]);
+    sy[i] = std::sqrt(inv_my_[i]);
+    st[i] = std::sqrt(inv_j_[i]);
+  }
+  // A deterministic start with every mode in it.
+  std::uint64_t seed = 0x9E3779B97F4A7C15ull;
+  auto uniform = [&] {
+    seed ^= seed << 13;
+    seed ^= seed >> 7;
+    seed ^= seed << 17;
+    return double(seed >> 11) * 0x1.0p-53 - 0.5;
+  };
+  for (double& v : y) v = uniform();
+  double lambda = 0.0, previous = 0.0;
+  int stable = 0;
+  for (int it = 0; it < iterations; ++it) {
+    double norm = 0.0;
+    for (double v : y) norm += v * v;
+    norm = std::sqrt(norm);
+    if (norm == 0.0) return INFINITY;
+    for (double& v : y) v /= norm;
+    // u = M^-1/2 y, scaled so that the largest displacement is 1e-7 mean radius.
+    double umax = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      umax = std::max({umax, std::abs(sx[i] * y[3 * i]), std::abs(sy[i] * y[3 * i + 1]),
+                       std::abs(st[i] * y[3 * i + 2]) * radius_[i]});
+    if (umax == 0.0) return INFINITY;
+    const double eps = 1e-7 * mean_radius_ / umax;
+    for (std::size_t i = 0; i < n; ++i)
+      probe.set_pose(i, x_[i] + eps * sx[i] * y[3 * i], y_[i] + eps * sy[i] * y[3 * i + 1],
+                     th_[i] + eps * st[i] * y[3 * i + 2]);
+    probe.compute_forces();
+    // z = M^-1/2 K u = −M^-1/2 (F − F0)/ε; Rayleigh quotient y·z / y·y.
+    double yz = 0.0, yy = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double zx = -sx[i] * (probe.fx_[i] - f0x[i]) / eps;
+      const double zy = -sy[i] * (probe.fy_[i] - f0y[i]) / eps;
+      const double zt = -st[i] * (probe.tq_[i] - f0t[i]) / eps;
+      yz += y[3 * i] * zx + y[3 * i + 1] * zy + y[3 * i + 2] * zt;
+      yy += y[3 * i] * y[3 * i] + y[3 * i + 1] * y[3 * i + 1] + y[3 * i + 2] * y[3 * i + 2];
+      y[3 * i] = zx;
+      y[3 * i + 1] = zy;
+      y[3 * i + 2] = zt;
+    }
+    lambda = yz / yy;
+    stable = std::abs(lambda - previous) < 2e-5 * std::abs(lambda) ? stable + 1 : 0;
+    if (stable >= 5) break;
+    previous = lambda;
+  }
+  if (!(lambda > 0.0)) return critical_time_step();
+  const double omega = 1.05 * std::sqrt(lambda);
+  const double zeta = settings_.bond_damping_ratio;
+  return 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
+}
+
 BondedEnergy BondedBody::energy() const {
   BondedEnergy e;
   for (std::size_t i = 0; i < size(); ++i) {

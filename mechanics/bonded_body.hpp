@@ -158,6 +158,14 @@ class BondedBody {
   // of the mass-scaled beam stiffness (every bond's 6×6 local matrix), reduced for the
   // bonds' damping ratio: 2/ω_max · (sqrt(1 + ζ²) − ζ).
   double critical_time_step() const;
+  // The same limit from the largest eigenvalue of M⁻¹K itself, linearised at the current
+  // state (K·u by a finite difference of the bond forces), found by power iteration on
+  // M^-1/2 K M^-1/2 until its Rayleigh quotient changes by < 2e-5 five times running (at most
+  // `iterations`).
+  // The Gershgorin bound above can be 2–3× too strict on polydisperse packings with stiff
+  // beams (rµ near 1: the small disks' rotations); this one is sharp, and 5 % is taken off
+  // ω for the iteration's approach from below. Costs ~iterations force evaluations.
+  double spectral_time_step(int iterations = 400) const;
   BondedEnergy energy() const;
 
  private:

@@ -39,16 +39,39 @@ double area_fraction(const Packing& p, double r0, double r1) {
   return area / (pi * (r1 * r1 - r0 * r0));
 }
 
+// The packing without its disks that no bond holds (rattlers of the jammed packing): with
+// no contact between particles of a body, nothing would keep them in place. The area
+// fraction drops with the area they leave.
+Packing without_unbonded(const Packing& p, const BondedBodySettings& settings,
+                         std::size_t& dropped) {
+  const BondedBody probe(p, settings);
+  Packing out;
+  double kept_area = 0.0, area = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    area += p.radius[i] * p.radius[i];
+    if (probe.bonds_of(i) == 0) {
+      ++dropped;
+      continue;
+    }
+    append_particle(out, p, i);
+    kept_area += p.radius[i] * p.radius[i];
+  }
+  out.fraction = area > 0.0 ? p.fraction * kept_area / area : p.fraction;
+  out.jammed = p.jammed;
+  return out;
+}
+
 }  // namespace
 
-ElasticBearing::ElasticBearing(const ElasticBearingConfig& config, const Packing& outer_and_housing,
-                               const Packing& inner_ring)
+ElasticBearing::ElasticBearing(const ElasticBearingConfig& config,
+                               const Packing& outer_and_housing_in, const Packing& inner_ring_in)
     : config_(config), geometry_(config.base.geometry) {
   geometry_.validate();
   const RigidBearingConfig& base = config_.base;
   const ElasticSettings& el = config_.elastic;
-  if (outer_and_housing.size() == 0) throw std::invalid_argument("the outer ring packing is empty");
-  if (inner_ring.size() == 0) throw std::invalid_argument("the inner ring packing is empty");
+  if (outer_and_housing_in.size() == 0)
+    throw std::invalid_argument("the outer ring packing is empty");
+  if (inner_ring_in.size() == 0) throw std::invalid_argument("the inner ring packing is empty");
   if (!(el.housing_thickness >= 0.0)) throw std::invalid_argument("housing thickness must be >= 0");
   if (!(el.clamp_half_width > 0.0) || el.clamp_centres.empty())
     throw std::invalid_argument("the housing needs at least one clamp arc of positive width");
@@ -62,6 +85,18 @@ ElasticBearing::ElasticBearing(const ElasticBearingConfig& config, const Packing
     const double lx = base.drive.load_x, ly = base.drive.load_y;
     load_direction_ = (lx == 0.0 && ly == 0.0) ? -0.5 * pi : std::atan2(ly, lx);
   }
+
+  BondedBodySettings bs;
+  bs.youngs_modulus = el.bond_youngs_modulus;
+  bs.radius_ratio = el.bond_radius_ratio;
+  bs.depth = depth;
+  bs.density = base.ring_material.density;
+  bs.bond_tolerance = el.bond_tolerance;
+  bs.bond_damping_ratio = el.bond_damping_ratio;
+  bs.global_damping = el.global_damping;
+  bs.threads = el.threads;
+  const Packing outer_and_housing = without_unbonded(outer_and_housing_in, bs, unbonded_dropped_);
+  const Packing inner_ring = without_unbonded(inner_ring_in, bs, unbonded_dropped_);
 
   // --- the outer body: ring particles first, then housing, each in packing order -------
   Packing outer_body_packing;
@@ -91,15 +126,6 @@ ElasticBearing::ElasticBearing(const ElasticBearingConfig& config, const Packing
   outer_fraction_ = area_fraction(outer_and_housing, Ro, housing_outside);
   inner_fraction_ = area_fraction(inner_ring, bore, Ri);
 
-  BondedBodySettings bs;
-  bs.youngs_modulus = el.bond_youngs_modulus;
-  bs.radius_ratio = el.bond_radius_ratio;
-  bs.depth = depth;
-  bs.density = base.ring_material.density;
-  bs.bond_tolerance = el.bond_tolerance;
-  bs.bond_damping_ratio = el.bond_damping_ratio;
-  bs.global_damping = el.global_damping;
-  bs.threads = el.threads;
   {
     Packing all = outer_body_packing;
     all.x.insert(all.x.end(), inner_ring.x.begin(), inner_ring.x.end());
@@ -794,7 +820,7 @@ double ElasticBearing::estimate_critical_time_step() const {
   const ContactSettings& c = config_.base.contact;
   const double zeta = config_.base.effects.damping ? c.damping_ratio : 0.0;
   // Bonds alone (each body's Gershgorin bound, with the bonds' own damping).
-  const double dt_bonds = solid_->critical_time_step();
+  const double dt_bonds = solid_->spectral_time_step();
   // A layer particle under a ball: its bonds and the contact in parallel. For the power law
   // the contact's tangent stiffness is taken at the overlap carrying twice the load alone
   // (the rigid model's bound).

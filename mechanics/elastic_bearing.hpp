@@ -84,7 +84,8 @@ enum ElasticPart : int { part_outer_ring = 0, part_inner_ring = 1, part_housing 
 class ElasticBearing final : public BearingModel {
  public:
   // outer_and_housing: one packing of [R_o, R_o + t_o + housing_thickness];
-  // inner_ring: one of [R_i − t_i, R_i].
+  // inner_ring: one of [R_i − t_i, R_i]. Disks without a bond are left out (see
+  // unbonded_dropped()): ring_packing() and part_packing() are what remains.
   ElasticBearing(const ElasticBearingConfig& config, const Packing& outer_and_housing,
                  const Packing& inner_ring);
 
@@ -155,6 +156,8 @@ class ElasticBearing final : public BearingModel {
   // Sum of the clamps' reactions on the housing [N] (what the supports carry).
   void clamp_reaction(double& fx, double& fy) const;
   long long list_rebuilds() const { return list_rebuilds_; }
+  // Disks of the packings that no bond holds (rattlers), left out of the bodies.
+  std::size_t unbonded_dropped() const { return unbonded_dropped_; }
 
  private:
   struct Race {
@@ -212,6 +215,7 @@ class ElasticBearing final : public BearingModel {
   std::array<std::vector<NeighbourList>, 2> lists_;
   double skin_ = 0.0, mean_particle_radius_ = 0.0;
   long long list_rebuilds_ = 0;
+  std::size_t unbonded_dropped_ = 0;
 
   double ball_radius_ = 0.0, ball_mass_ = 0.0, ball_inertia_ = 0.0;
   std::vector<double> ball_x_, ball_y_, ball_angle_, ball_vx_, ball_vy_, ball_w_;

@@ -16,11 +16,13 @@
 #include "coupling/bearing_circuit.hpp"
 #include "electrics/backend.hpp"
 #include "mechanics/ball_race_law.hpp"
+#include "mechanics/elastic_bearing.hpp"
 #include "mechanics/integrator.hpp"
 #include "mechanics/static_solver.hpp"
 #include "mechanics/theory.hpp"
 #include "output/h5file.hpp"
 #include "output/json_file.hpp"
+#include "output/xdmf.hpp"
 #include "run/ball_table.hpp"
 #include "run/progress.hpp"
 #include "run/running_stats.hpp"
@@ -155,9 +157,13 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   RingPackings rings = make_ring_packings(plan);
   const double packing_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
-  const std::size_t outer_n = rings.outer.size(), inner_n = rings.inner.size();
   std::unique_ptr<mechanics::BearingModel> bearing_ptr = make_bearing_model(plan, std::move(rings));
   mechanics::BearingModel& bearing = *bearing_ptr;
+  // The elastic model's own output (particle fields, housing); null for rigid rings.
+  auto* elastic = dynamic_cast<mechanics::ElasticBearing*>(&bearing);
+  const std::size_t outer_n = bearing.ring_packing(mechanics::outer_race).size();
+  const std::size_t inner_n = bearing.ring_packing(mechanics::inner_race).size();
+  const std::size_t housing_n = elastic ? elastic->part_size(mechanics::part_housing) : 0;
   const double dt_critical = bearing.critical_time_step();
   if (plan.dt > dt_critical) {
     std::ostringstream os;
@@ -230,10 +236,63 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
     }
     file.write_dataset(group + "/position", xy, {p.size(), 2});
     file.write_dataset(group + "/radius", p.radius, {p.size()});
-    file.set_attribute(group, "frame",
-                       race == mechanics::outer_race
-                           ? "world (fixed)"
-                           : "shaft: world = shaft position + R(shaft angle)·local");
+    file.set_attribute(
+        group, "frame",
+        race == mechanics::outer_race
+            ? (elastic ? "world (as built; current_position per frame)" : "world (fixed)")
+            : "shaft: world = shaft position + R(shaft angle)·local");
+  }
+  // Elastic rings: every particle moves; per frame its world position, its displacement
+  // (the inner ring's in the shaft's frame: the elastic part) and, with effects.stress, its
+  // Love–Weber stress and von Mises value. One frame per chunk: a frame is ~0.3 MB a field.
+  struct PartSeries {
+    int part;
+    std::string group;
+    std::optional<output::TimeSeries> position, displacement, stress, von_mises;
+  };
+  std::vector<PartSeries> part_series;
+  std::vector<double> particle_frame_times;
+  if (elastic) {
+    const auto& h = elastic->part_packing(mechanics::part_housing);
+    if (h.size() > 0) {
+      std::vector<double> xy(2 * h.size());
+      for (std::size_t i = 0; i < h.size(); ++i) {
+        xy[2 * i] = h.x[i];
+        xy[2 * i + 1] = h.y[i];
+      }
+      file.write_dataset("/particles/housing/position", xy, {h.size(), 2});
+      file.write_dataset("/particles/housing/radius", h.radius, {h.size()});
+      file.set_attribute("/particles/housing", "frame",
+                         "world (as built; current_position per frame)");
+    }
+    const output::SeriesOptions one_frame{1, 0};
+    for (int part :
+         {mechanics::part_outer_ring, mechanics::part_inner_ring, mechanics::part_housing}) {
+      const std::size_t n = elastic->part_size(part);
+      if (n == 0) continue;
+      PartSeries ps;
+      ps.part = part;
+      ps.group = part == mechanics::part_outer_ring   ? "/particles/outer_ring"
+                 : part == mechanics::part_inner_ring ? "/particles/inner_ring"
+                                                      : "/particles/housing";
+      ps.position = file.create_time_series(ps.group + "/current_position", {n, 2},
+                                            output::DType::float64, one_frame);
+      ps.displacement = file.create_time_series(ps.group + "/displacement", {n, 2},
+                                                output::DType::float64, one_frame);
+      file.set_attribute(ps.group + "/displacement", "meaning",
+                         part == mechanics::part_inner_ring
+                             ? "from the as-built place, in the shaft's frame (elastic) [m]"
+                             : "from the as-built place, world frame [m]");
+      if (plan.elastic_settings.stress) {
+        ps.stress = file.create_time_series(ps.group + "/stress", {n, 3}, output::DType::float64,
+                                            one_frame);
+        ps.von_mises = file.create_time_series(ps.group + "/von_mises", {n}, output::DType::float64,
+                                               one_frame);
+        file.set_attribute(ps.group + "/stress", "columns", "xx, yy, xy [Pa] (Love-Weber)");
+        file.set_attribute(ps.group + "/von_mises", "meaning", "plane-stress von Mises [Pa]");
+      }
+      part_series.push_back(std::move(ps));
+    }
   }
   const output::SeriesOptions series_options{std::size_t(plan.output.flush_frames), 0};
   auto series = [&](const std::string& group, const output::Shape& shape) {
@@ -303,7 +362,8 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   json snapshots = json::array();
   std::vector<double> cage_times, cage_speeds, frame_qmax;
   const double Fr = std::hypot(plan.bearing.drive.load_x, plan.bearing.drive.load_y);
-  const double element_count = double(2 * Z + 1) + double(outer_n + inner_n);
+  const double element_count = double(2 * Z + 1) + double(outer_n + inner_n + housing_n);
+  std::vector<double> part_xy, part_stress, part_vm;
   std::vector<double> frame(2 * z);
   long long last_frame_step = -1;
   auto write_frame = [&](long long step) {
@@ -350,6 +410,18 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
     }
     if (std::binary_search(snapshot_steps.begin(), snapshot_steps.end(), step))
       snapshots.push_back(load_distribution_json(bearing, t, Fr));
+    for (PartSeries& ps : part_series) {
+      elastic->part_positions(ps.part, part_xy);
+      ps.position->append(step, t, part_xy.data());
+      elastic->part_displacements(ps.part, part_xy);
+      ps.displacement->append(step, t, part_xy.data());
+      if (ps.stress) {
+        elastic->part_stress(ps.part, part_stress, part_vm);
+        ps.stress->append(step, t, part_stress.data());
+        ps.von_mises->append(step, t, part_vm.data());
+      }
+    }
+    if (elastic) particle_frame_times.push_back(t);
   };
 
   std::vector<double> sample_times, sample_resistance, sample_conducting;
@@ -450,7 +522,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
                       {"origin", scene.origin()},
                       {"overrides", scene.overrides()},
                       {"bearing", plan.bearing_name},
-                      {"rings", "rigid"}};
+                      {"rings", plan.elastic ? "elastic" : "rigid"}};
   summary["effects"] = plan.effects_on;
   summary["elements"] = {{"balls", Z},
                          {"cage", Z},
@@ -458,7 +530,66 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
                          {"ring_particles", outer_n + inner_n},
                          {"outer_ring_particles", outer_n},
                          {"inner_ring_particles", inner_n},
-                         {"total", std::size_t(2 * Z + 1) + outer_n + inner_n}};
+                         {"total", std::size_t(2 * Z + 1) + outer_n + inner_n + housing_n}};
+  if (elastic) {
+    summary["elements"]["housing_particles"] = housing_n;
+    summary["elements"]["clamped_particles"] = elastic->clamped_particles();
+    summary["elements"]["shaft_carried_particles"] = elastic->shaft_particles();
+    double cfx = 0.0, cfy = 0.0;
+    elastic->clamp_reaction(cfx, cfy);
+    const auto& solid = elastic->solid();
+    json e = {{"bonds", solid.bond_count()},
+              {"coordination", solid.mean_coordination()},
+              {"bond_youngs_modulus_Pa", plan.elastic_settings.bond_youngs_modulus},
+              {"bond_radius_ratio", plan.elastic_settings.bond_radius_ratio},
+              {"clamp_reaction_N", json::array({cfx, cfy})},
+              {"shaft_mass_kg", elastic->shaft_mass()},
+              {"neighbour_list_rebuilds", elastic->list_rebuilds()}};
+    if (plan.elastic_settings.stress) {
+      // Where each part is most stressed at the end: the largest von Mises value and its ψ,
+      // and the mean von Mises in 10° sectors of ψ (what the paper's maps show).
+      const double load_dir = std::atan2(plan.bearing.drive.load_y, plan.bearing.drive.load_x);
+      json parts = json::object();
+      for (const PartSeries& ps : part_series) {
+        elastic->part_stress(ps.part, part_stress, part_vm);
+        elastic->part_positions(ps.part, part_xy);
+        const int sectors = 36;
+        std::vector<double> sum(sectors, 0.0);
+        std::vector<int> count(sectors, 0);
+        double vmax = 0.0, psi_max = 0.0, mean = 0.0;
+        for (std::size_t i = 0; i < part_vm.size(); ++i) {
+          double psi = std::atan2(part_xy[2 * i + 1], part_xy[2 * i]) - load_dir;
+          psi = std::remainder(psi, 2.0 * pi);
+          const int k =
+              std::clamp(int(std::floor((psi + pi) / (2.0 * pi) * sectors)), 0, sectors - 1);
+          sum[k] += part_vm[i];
+          ++count[k];
+          mean += part_vm[i];
+          if (part_vm[i] > vmax) {
+            vmax = part_vm[i];
+            psi_max = psi * 180.0 / pi;
+          }
+        }
+        json sector_psi = json::array(), sector_mean = json::array();
+        int best = 0;
+        for (int k = 0; k < sectors; ++k) {
+          sector_psi.push_back(-180.0 + (k + 0.5) * 360.0 / sectors);
+          const double m = count[k] ? sum[k] / count[k] : 0.0;
+          sector_mean.push_back(m);
+          if (count[best] == 0 || (count[k] && m > sum[best] / count[best])) best = k;
+        }
+        parts[ps.group.substr(std::string("/particles/").size())] = {
+            {"max_von_mises_Pa", vmax},
+            {"psi_at_max_deg", psi_max},
+            {"mean_von_mises_Pa", part_vm.empty() ? 0.0 : mean / double(part_vm.size())},
+            {"sector_psi_deg", sector_psi},
+            {"sector_mean_von_mises_Pa", sector_mean},
+            {"psi_of_most_stressed_sector_deg", -180.0 + (best + 0.5) * 360.0 / sectors}};
+      }
+      e["stress"] = parts;
+    }
+    summary["elastic"] = e;
+  }
   summary["time"] = {{"dt_s", plan.dt},
                      {"dt_critical_s", dt_critical},
                      {"steps", step},
@@ -608,6 +739,29 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
 
   file.set_attribute("/", "status", status);
   file.close();
+  if (elastic && !particle_frame_times.empty()) {
+    // ParaView: File > Open results.xdmf (the particles with their fields over time).
+    std::vector<output::XdmfPart> parts;
+    for (const PartSeries& ps : part_series) {
+      output::XdmfPart p;
+      p.name = ps.group.substr(std::string("/particles/").size());
+      p.particles = elastic->part_size(ps.part);
+      p.position_dataset = ps.group + "/current_position/value";
+      p.radius_dataset = ps.group + "/radius";
+      p.fields = {{"displacement_x", ps.group + "/displacement/value", 2, 0},
+                  {"displacement_y", ps.group + "/displacement/value", 2, 1}};
+      if (ps.stress) {
+        p.fields.push_back({"von_mises", ps.group + "/von_mises/value", 1, 0});
+        p.fields.push_back({"stress_xx", ps.group + "/stress/value", 3, 0});
+        p.fields.push_back({"stress_yy", ps.group + "/stress/value", 3, 1});
+        p.fields.push_back({"stress_xy", ps.group + "/stress/value", 3, 2});
+      }
+      parts.push_back(std::move(p));
+    }
+    output::write_particles_xdmf(options.out_dir / "results.xdmf", "results.h5", parts,
+                                 particle_frame_times);
+    summary["output"]["xdmf"] = "results.xdmf";
+  }
   output::write_json_atomically(options.out_dir / "summary.json", summary);
 
   outcome.status = status;

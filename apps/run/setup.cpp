@@ -166,6 +166,64 @@ RunPlan plan_run(const Scene& scene) {
           "rings.particles", "too few: a ring must be at least five particles thick",
           double(particles));
 
+  // --- elastic rings and housing (issue #4) -----------------------------------------
+  plan.elastic = scene.string("rings.mode") == "elastic";
+  {
+    mechanics::ElasticSettings& el = plan.elastic_settings;
+    el.bond_youngs_modulus = scene.number("rings.bond_youngs_modulus");
+    el.bond_radius_ratio = scene.number("rings.bond_radius_ratio");
+    el.bond_tolerance = scene.number("rings.bond_tolerance");
+    el.bond_damping_ratio = scene.number("rings.bond_damping_ratio");
+    el.global_damping = scene.number("rings.global_damping");
+    el.threads = int(scene.integer("rings.threads"));
+    el.housing_thickness = scene.number("housing.thickness");
+    el.clamp_centres.clear();
+    for (double c : scene.number_list("housing.clamp_centres")) {
+      require(std::isfinite(c), "housing.clamp_centres", "must be finite", c);
+      el.clamp_centres.push_back(c * pi / 180.0);
+    }
+    const double half_width = scene.number("housing.clamp_half_width");
+    el.clamp_half_width = half_width * pi / 180.0;
+    el.stress = scene.boolean("effects.stress");
+    require(el.bond_youngs_modulus > 0.0, "rings.bond_youngs_modulus", "must be positive",
+            el.bond_youngs_modulus);
+    require(el.bond_radius_ratio > 0.0 && el.bond_radius_ratio <= 1.0, "rings.bond_radius_ratio",
+            "must be in ]0, 1]", el.bond_radius_ratio);
+    require(el.bond_tolerance >= 0.0 && el.bond_tolerance < 1.0, "rings.bond_tolerance",
+            "must be in [0, 1)", el.bond_tolerance);
+    require(el.bond_damping_ratio >= 0.0, "rings.bond_damping_ratio", "must be >= 0",
+            el.bond_damping_ratio);
+    require(el.global_damping >= 0.0 && std::isfinite(el.global_damping), "rings.global_damping",
+            "must be >= 0", el.global_damping);
+    require(el.threads >= 0 && el.threads <= 1024, "rings.threads", "must be in [0, 1024]",
+            el.threads);
+    require(el.housing_thickness >= 0.0 && el.housing_thickness <= 0.1, "housing.thickness",
+            "must be in [0, 0.1] m", el.housing_thickness);
+    require(half_width > 0.0 && half_width <= 180.0, "housing.clamp_half_width",
+            "must be in ]0, 180] degrees", half_width);
+    if (plan.elastic) {
+      require(!el.clamp_centres.empty() || half_width >= 180.0, "housing.clamp_centres",
+              "needs at least one clamp (or housing.clamp_half_width = 180)", 0.0);
+      if (el.clamp_centres.empty()) el.clamp_centres.push_back(0.0);
+      // One annulus from the outer race to the housing's outside, at the rings' density.
+      const double R1 = Ro + g.outer_ring_thickness + el.housing_thickness;
+      const double outer_body_area = pi * (R1 * R1 - Ro * Ro);
+      const double density = double(particles) / (outer_area + inner_area);
+      const int outer_body_count = int(std::llround(density * outer_body_area));
+      plan.housing_particles_planned = outer_body_count - outer_count;
+      plan.outer_packing.region.outer_radius = R1;
+      plan.outer_packing.particle_count = outer_body_count;
+      require(el.housing_thickness == 0.0 || el.housing_thickness >= 2.0 * mean_radius,
+              "housing.thickness",
+              "must be 0 or at least one particle diameter (" + num(2.0 * mean_radius) + " m)",
+              el.housing_thickness);
+    } else if (el.stress) {
+      throw SceneError(
+          "effects.stress: the particle stress needs rings.mode = \"elastic\" (rigid rings "
+          "do not deform)");
+    }
+  }
+
   // --- contact law ---------------------------------------------------------------------
   mechanics::ContactSettings& c = plan.bearing.contact;
   c.law = scene.string("contact.law") == "power" ? mechanics::ContactLawKind::power
@@ -230,6 +288,7 @@ RunPlan plan_run(const Scene& scene) {
   if (e.damping) plan.effects_on.push_back("damping");
   if (e.gravity) plan.effects_on.push_back("gravity");
   if (e.record_micro_contacts) plan.effects_on.push_back("micro_contacts");
+  if (plan.elastic_settings.stress) plan.effects_on.push_back("stress");
 
   // --- electrical coupling -------------------------------------------------------------
   ElectricalPlan& el = plan.electrical;
@@ -291,10 +350,16 @@ RingPackings make_ring_packings(const RunPlan& plan) {
 std::unique_ptr<mechanics::BearingModel> make_bearing_model(const RunPlan& plan,
                                                             RingPackings rings) {
   try {
+    if (plan.elastic) {
+      mechanics::ElasticBearingConfig config;
+      config.base = plan.bearing;
+      config.elastic = plan.elastic_settings;
+      return std::make_unique<mechanics::ElasticBearing>(config, rings.outer, rings.inner);
+    }
     return std::make_unique<mechanics::RigidBearing>(plan.bearing, std::move(rings.outer),
                                                      std::move(rings.inner));
   } catch (const std::invalid_argument& e) {
-    throw SceneError(e.what());
+    throw SceneError(std::string(plan.elastic ? "rings.mode = \"elastic\": " : "") + e.what());
   }
 }
 

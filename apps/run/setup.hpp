@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mechanics/elastic_bearing.hpp"
 #include "mechanics/packing.hpp"
 #include "mechanics/rigid_bearing.hpp"
 #include "scene/scene.hpp"
@@ -37,7 +38,12 @@ struct RunPlan {
   std::string name, description;
   std::string bearing_name;
   mechanics::RigidBearingConfig bearing;
+  // With elastic rings, outer_packing is the annulus of the outer ring and the housing
+  // together (one bonded body).
   mechanics::PackingSpec outer_packing, inner_packing;
+  bool elastic = false;  // rings.mode = "elastic"
+  mechanics::ElasticSettings elastic_settings;
+  int housing_particles_planned = 0;  // of outer_packing's count
   std::filesystem::path packing_cache;
   double dt = 1e-8, duration = 0.012;
   std::string integrator = "verlet";

@@ -18,6 +18,10 @@ using nlohmann::json;
 json run_static(const Scene& scene, const StaticOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const RunPlan plan = plan_run(scene);
+  if (plan.elastic)
+    throw SceneError(
+        "rings.mode = \"elastic\": the static solver handles rigid rings only (run the scene: "
+        "bearingsim run settles it)");
   RingPackings rings = make_ring_packings(plan);
   const std::size_t particles = rings.outer.size() + rings.inner.size();
   std::unique_ptr<mechanics::RigidBearing> bearing;

@@ -45,8 +45,10 @@ std::vector<KeySpec> make_keys() {
        "\"rigid\"",
        "-",
        "rigid: the rings' particles move as two rigid bodies (outer fixed, inner with the "
-       "shaft).",
-       {"rigid"}},
+       "shaft); elastic: every ring and housing particle is free and bonded to its neighbours "
+       "by cohesive beams (rings.bond_*), the shaft carries the inner ring's bore particles and "
+       "the housing is clamped over housing.clamp_* (issue #4).",
+       {"rigid", "elastic"}},
       {"rings.particles", K::integer, "26100", "-",
        "Ring particles in both rings together, split between them by area (the paper: "
        "26,100)."},
@@ -57,6 +59,36 @@ std::vector<KeySpec> make_keys() {
       {"rings.seed", K::integer, "1", "-", "Seed of the packing generator."},
       {"rings.cache_dir", K::string, "\"\"", "-",
        "Where packings are cached; empty: $BEARINGSIM_CACHE, else ~/.cache/bearingsim/packings."},
+
+      // --- elastic rings and housing (rings.mode = "elastic", issue #4) ------------------
+      {"rings.bond_youngs_modulus", K::number, "579e9", "Pa",
+       "Elastic rings: Young's modulus Eµ of the cohesive beams (the default pair with "
+       "rings.bond_radius_ratio is our calibration: EM = 210 GPa, νM = 0.30; the paper's is "
+       "505e9, 0.5)."},
+      {"rings.bond_radius_ratio", K::number, "0.982", "-",
+       "Elastic rings: rµ in ]0, 1], beam height h = rµ·(ai + aj)/2."},
+      {"rings.bond_tolerance", K::number, "0.01", "-",
+       "Elastic rings: two particles are bonded when their gap is below this fraction of the "
+       "mean radius."},
+      {"rings.bond_damping_ratio", K::number, "0.0", "-",
+       "Elastic rings: damping ratio ζ of each beam's own (stiffness-proportional) damper."},
+      {"rings.global_damping", K::number, "0.0", "1/s",
+       "Elastic rings: mass-proportional damping on every free body (particles, balls, cage, "
+       "shaft), for static settling only (it also damps rigid motion)."},
+      {"rings.threads", K::integer, "0", "-",
+       "Elastic rings: OpenMP threads of the particle loop; 0: the OpenMP default. Results do "
+       "not depend on it."},
+      {"housing.thickness", K::number, "0.0017", "m",
+       "Elastic rings: thickness of the housing annulus outside the outer ring, packed with the "
+       "outer ring as one body at the rings' particle density (0.0017 m: ~10,000 housing "
+       "particles, 36,100 ring and housing particles for rings.particles = 26100). 0: no "
+       "housing, the outer ring is clamped itself."},
+      {"housing.clamp_centres", K::number_list, "[90.0, -90.0]", "deg",
+       "Elastic rings: centres ψ (from the load direction) of the arcs over which the "
+       "housing's outermost particles are clamped."},
+      {"housing.clamp_half_width", K::number, "20.0", "deg",
+       "Elastic rings: half-width of each clamp arc; 180 clamps the whole outside (a rigid "
+       "support)."},
 
       {"contact.law",
        K::string,
@@ -107,6 +139,10 @@ std::vector<KeySpec> make_keys() {
       {"effects.gravity_acceleration", K::number, "9.81", "m/s^2", "g, when gravity is on."},
       {"effects.electrical", K::boolean, "true", "-",
        "The electrical coupling: the bearing's resistance sampled at electrical.sample_rate."},
+      // effects.stress: issue #4 (elastic rings)
+      {"effects.stress", K::boolean, "false", "-",
+       "Elastic rings: each particle's Love–Weber stress and von Mises value, computed at the "
+       "output frames only and written to results.h5 (with results.xdmf for ParaView)."},
 
       {"electrical.model",
        K::string,

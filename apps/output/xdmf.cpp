@@ -1,0 +1,82 @@
+#include "output/xdmf.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace bearingsim::output {
+namespace {
+
+// A hyperslab of frame k of a (frames, N[, C]) dataset: the result is N values.
+void slab(std::ostream& os, const std::string& h5, const std::string& dataset, std::size_t frames,
+          std::size_t k, std::size_t n, int components, int component, int width,
+          const std::string& indent) {
+  os << indent << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << n;
+  if (width > 1) os << " " << width;
+  os << "\" Type=\"HyperSlab\">\n";
+  if (components > 1) {
+    os << indent << "  <DataItem Dimensions=\"3 3\" Format=\"XML\">" << k << " 0 " << component
+       << " 1 1 1 1 " << n << " " << width << "</DataItem>\n";
+    os << indent << "  <DataItem Dimensions=\"" << frames << " " << n << " " << components
+       << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << dataset
+       << "</DataItem>\n";
+  } else {
+    os << indent << "  <DataItem Dimensions=\"3 2\" Format=\"XML\">" << k << " 0 1 1 1 " << n
+       << "</DataItem>\n";
+    os << indent << "  <DataItem Dimensions=\"" << frames << " " << n
+       << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << dataset
+       << "</DataItem>\n";
+  }
+  os << indent << "</DataItem>\n";
+}
+
+}  // namespace
+
+void write_particles_xdmf(const std::filesystem::path& path, const std::string& h5_name,
+                          const std::vector<XdmfPart>& parts, const std::vector<double>& times) {
+  std::ostringstream os;
+  os.precision(17);
+  const std::size_t frames = times.size();
+  os << "<?xml version=\"1.0\" ?>\n"
+     << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+     << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
+     << "  <Domain>\n"
+     << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (std::size_t k = 0; k < frames; ++k) {
+    os << "      <Grid Name=\"frame " << k << "\" GridType=\"Collection\" "
+       << "CollectionType=\"Spatial\">\n"
+       << "        <Time Value=\"" << times[k] << "\" />\n";
+    for (const XdmfPart& p : parts) {
+      const std::string in = "            ";
+      os << "        <Grid Name=\"" << p.name << "\" GridType=\"Uniform\">\n"
+         << "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << p.particles
+         << "\" NodesPerElement=\"1\" />\n"
+         << "          <Geometry GeometryType=\"XY\">\n";
+      slab(os, h5_name, p.position_dataset, frames, k, p.particles, 2, 0, 2, in);
+      os << "          </Geometry>\n"
+         << "          <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+         << in << "<DataItem Dimensions=\"" << p.particles
+         << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5_name << ":"
+         << p.radius_dataset << "</DataItem>\n"
+         << "          </Attribute>\n";
+      for (const XdmfScalar& f : p.fields) {
+        os << "          <Attribute Name=\"" << f.name
+           << "\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+        slab(os, h5_name, f.dataset, frames, k, p.particles, f.components, f.component, 1, in);
+        os << "          </Attribute>\n";
+      }
+      os << "        </Grid>\n";
+    }
+    os << "      </Grid>\n";
+  }
+  os << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << os.str();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace bearingsim::output

@@ -1,0 +1,34 @@
+// XDMF (version 3) descriptions of particle data held in the run's HDF5 file, so that
+// ParaView (or VisIt) opens the particles with their fields over time: a plain XML text
+// file beside results.h5 that points into it. Each output time is a spatial collection of
+// one point cloud (Polyvertex) per part, its geometry and fields read as hyperslabs of
+// the frame-first time series.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace bearingsim::output {
+
+struct XdmfScalar {
+  std::string name;     // attribute name in ParaView
+  std::string dataset;  // HDF5 dataset: (frames, N) or (frames, N, components)
+  int components = 1;   // of the dataset's last axis (1: a (frames, N) dataset)
+  int component = 0;    // which one this attribute reads
+};
+
+struct XdmfPart {
+  std::string name;
+  std::size_t particles = 0;
+  std::string position_dataset;  // (frames, N, 2) world positions [m]
+  std::string radius_dataset;    // (N) [m], constant
+  std::vector<XdmfScalar> fields;
+};
+
+// `h5_name` is the HDF5 file's name as seen from the XDMF file's folder. Writes to a
+// temporary file and renames it (a reader never sees half a file).
+void write_particles_xdmf(const std::filesystem::path& path, const std::string& h5_name,
+                          const std::vector<XdmfPart>& parts, const std::vector<double>& times);
+
+}  // namespace bearingsim::output
