@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Side by side, in one session: our bonded-disk step (bench_bonded, 36,100 bonded
-# particles of the elastic 6208) against LAMMPS's contact-only DEM reference
+# particles of the elastic 6208), the whole elastic bearing's step (bench_elastic: the
+# same particles with balls, cage, shaft, clamps and ball contacts, through the
+# integrator), against LAMMPS's contact-only DEM reference
 # (../shared/bench/lammps-disks2d.in: 36,100 Hookean disks, 2000 steps) on 1 and 2 cores.
 #
 #   bench/lammps_compare.sh [BUILD_DIR]      (default: build)
@@ -13,10 +15,12 @@ build=${1:-$root/build}
 input=${LAMMPS_INPUT:-$root/../shared/bench/lammps-disks2d.in}
 command -v lmp >/dev/null || { echo "lmp not found: apt-get install -y lammps" >&2; exit 2; }
 command -v mpirun >/dev/null || { echo "mpirun not found (openmpi-bin)" >&2; exit 2; }
-cmake --build "$build" --target bench_bonded >/dev/null
+cmake --build "$build" --target bench_bonded bench_elastic >/dev/null
 
 echo "== bearingsim bench_bonded (2000 steps) =="
 "$build/bin/bench_bonded" 2000
+echo "== bearingsim bench_elastic (2000 steps, 500 rad/s, Fr = -6 kN) =="
+for threads in 1 2; do "$build/bin/bench_elastic" 2000 26100 "$threads" | grep '^threads'; done
 
 echo "== LAMMPS $(dpkg-query -W -f='${Version}' lammps 2>/dev/null || echo '?') lammps-disks2d.in =="
 for np in 1 2; do
