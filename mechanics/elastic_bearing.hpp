@@ -1,8 +1,7 @@
 // The elastic-ring DEM bearing of MODEL §1 and §3: the balls and cage of the rigid model
 // between rings whose particles are all free and bonded by cohesive beams.
 //
-// Bodies:
-// All particles are ONE BondedBody, numbered outer ring, housing, inner ring (each part in
+// Bodies. All particles are ONE BondedBody, numbered outer ring, housing, inner ring (each part in
 // its packing's cell order); the two rings share no bond (12 mm apart). One body means one
 // parallel pass per phase for all 36,000 particles. The integrator's second half kick of
 // a step and the first of the next are applied together in the next drift's pass (the
@@ -32,7 +31,13 @@
 // all lists of a race are rebuilt when its layer particles have moved a quarter skin from
 // where they were at the race's last rebuild (then no pair can close the skin unseen:
 // ball ≤ ½ skin + particle ≤ 2·¼ skin since any list's build). Contact loads go into the
-// bonded bodies' resultants before their second kick.
+// bonded body's resultants before its second kick. Disks that no bond holds (rattlers of
+// the jammed packing, ~0.1 %) are left out: nothing would keep them in place.
+//
+// Stable step: the bonds' largest eigenfrequency by power iteration on M⁻¹K
+// (BondedBody::spectral_time_step; the Gershgorin bound is ~2× too strict for rµ ≈ 1),
+// combined with the stiffest ball contact on the lightest layer particle, and the balls',
+// cage's and shaft's own limits.
 //
 // Stress (with `stress` on, at output times only): Love–Weber per particle,
 // σ_ij = (1/A_p) Σ_c f_i^c r_j^c over its bonds and ball contacts, r from the particle's
