@@ -50,7 +50,11 @@ void write_particles_xdmf(const std::filesystem::path& path, const std::string& 
       const std::string in = "            ";
       os << "        <Grid Name=\"" << p.name << "\" GridType=\"Uniform\">\n"
          << "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << p.particles
-         << "\" NodesPerElement=\"1\" />\n"
+         << "\" NodesPerElement=\"1\">\n"
+         << in << "<DataItem Dimensions=\"" << p.particles
+         << "\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << h5_name << ":"
+         << p.vertex_dataset << "</DataItem>\n"
+         << "          </Topology>\n"
          << "          <Geometry GeometryType=\"XY\">\n";
       slab(os, h5_name, p.position_dataset, frames, k, p.particles, 2, 0, 2, in);
       os << "          </Geometry>\n"

@@ -23,6 +23,7 @@ struct XdmfPart {
   std::size_t particles = 0;
   std::string position_dataset;  // (frames, N, 2) world positions [m]
   std::string radius_dataset;    // (N) [m], constant
+  std::string vertex_dataset;    // (N) int64 0..N−1: the point cloud's connectivity
   std::vector<XdmfScalar> fields;
 };
 

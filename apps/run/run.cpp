@@ -275,6 +275,12 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
       ps.group = part == mechanics::part_outer_ring   ? "/particles/outer_ring"
                  : part == mechanics::part_inner_ring ? "/particles/inner_ring"
                                                       : "/particles/housing";
+      {
+        // The XDMF point cloud's connectivity (one vertex per particle).
+        std::vector<std::int64_t> index(n);
+        for (std::size_t i = 0; i < n; ++i) index[i] = std::int64_t(i);
+        file.write_dataset(ps.group + "/vertex_index", std::span<const std::int64_t>(index), {n});
+      }
       ps.position = file.create_time_series(ps.group + "/current_position", {n, 2},
                                             output::DType::float64, one_frame);
       ps.displacement = file.create_time_series(ps.group + "/displacement", {n, 2},
@@ -748,6 +754,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
       p.particles = elastic->part_size(ps.part);
       p.position_dataset = ps.group + "/current_position/value";
       p.radius_dataset = ps.group + "/radius";
+      p.vertex_dataset = ps.group + "/vertex_index";
       p.fields = {{"displacement_x", ps.group + "/displacement/value", 2, 0},
                   {"displacement_y", ps.group + "/displacement/value", 2, 1}};
       if (ps.stress) {
