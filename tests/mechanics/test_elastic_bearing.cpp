@@ -103,85 +103,89 @@ Packing mirrored(const Packing& p) {
   return m;
 }
 
+// ctest runs each test in its own process: each computes only the settled states it needs.
 struct StaticResult {
-  BallLoads elastic, mirrored, rigid;
+  BallLoads loads;
   double clamp_fx = 0, clamp_fy = 0, shaft_residual = 0, max_clamped_motion = 0;
   std::string state;
 };
 
-const StaticResult& static_result() {
-  static const StaticResult r = [] {
-    StaticResult out;
-    const auto& p = reduced_packings();
-    const ElasticBearingConfig config = static_config();
-    {
-      ElasticBearing elastic(config, p.outer_and_housing, p.inner);
-      std::vector<double> before, after;
-      elastic.part_positions(part_housing, before);
-      settle(elastic, 0.6e-3, 0.5 * elastic.critical_time_step());
-      out.elastic = elastic.ball_loads();
-      elastic.clamp_reaction(out.clamp_fx, out.clamp_fy);
-      out.shaft_residual = std::hypot(elastic.shaft_force_x(), elastic.shaft_force_y());
-      out.state = elastic.check_state();
-      elastic.part_positions(part_housing, after);
-      const std::size_t first = elastic.part_offset(part_housing);
-      for (int i : elastic.clamped()) {
-        const std::size_t k = std::size_t(i) - first;
-        out.max_clamped_motion = std::max(
-            out.max_clamped_motion,
-            std::hypot(after[2 * k] - before[2 * k], after[2 * k + 1] - before[2 * k + 1]));
-      }
-      // The rigid model on the same ring packings (the outer ring's part of the annulus).
-      RigidBearing rigid(config.base, elastic.ring_packing(outer_race), p.inner);
-      settle(rigid, 0.5e-3, 0.5 * rigid.critical_time_step());
-      out.rigid = rigid.ball_loads();
-    }
-    ElasticBearing mirror(config, mirrored(p.outer_and_housing), mirrored(p.inner));
-    settle(mirror, 0.6e-3, 0.5 * mirror.critical_time_step());
-    out.mirrored = mirror.ball_loads();
-    return out;
-  }();
+StaticResult settled_elastic(const Packing& outer_and_housing, const Packing& inner) {
+  StaticResult out;
+  ElasticBearing elastic(static_config(), outer_and_housing, inner);
+  std::vector<double> before, after;
+  elastic.part_positions(part_housing, before);
+  settle(elastic, 0.6e-3, 0.5 * elastic.critical_time_step());
+  out.loads = elastic.ball_loads();
+  elastic.clamp_reaction(out.clamp_fx, out.clamp_fy);
+  out.shaft_residual = std::hypot(elastic.shaft_force_x(), elastic.shaft_force_y());
+  out.state = elastic.check_state();
+  elastic.part_positions(part_housing, after);
+  const std::size_t first = elastic.part_offset(part_housing);
+  for (int i : elastic.clamped()) {
+    const std::size_t k = std::size_t(i) - first;
+    out.max_clamped_motion =
+        std::max(out.max_clamped_motion,
+                 std::hypot(after[2 * k] - before[2 * k], after[2 * k + 1] - before[2 * k + 1]));
+  }
+  return out;
+}
+
+const StaticResult& elastic_result() {
+  static const StaticResult r =
+      settled_elastic(reduced_packings().outer_and_housing, reduced_packings().inner);
   return r;
+}
+
+// The rigid model on the same ring packings (the outer ring's part of the annulus, as the
+// elastic model splits it).
+BallLoads settled_rigid() {
+  const auto& p = reduced_packings();
+  const ElasticBearing split(static_config(), p.outer_and_housing, p.inner);
+  RigidBearing rigid(static_config().base, split.ring_packing(outer_race),
+                     split.ring_packing(inner_race));
+  settle(rigid, 0.5e-3, 0.5 * rigid.critical_time_step());
+  return rigid.ball_loads();
 }
 
 }  // namespace
 
-TEST(ElasticBearing, StaticLoadIsCarriedInEquilibrium) {
-  const StaticResult& r = static_result();
+TEST(ElasticBearing, StaticLoadIsCarriedInEquilibriumAndTheClampsHold) {
+  const StaticResult& r = elastic_result();
   EXPECT_EQ(r.state, "");
   // The balls carry the load to the outer ring (Σ Q cos ψ = Fr) and the clamps carry it
   // to the ground.
-  EXPECT_NEAR(vertical_sum(r.elastic), 6000.0, 0.02 * 6000.0);
+  EXPECT_NEAR(vertical_sum(r.loads), 6000.0, 0.02 * 6000.0);
   EXPECT_NEAR(r.clamp_fy, 6000.0, 0.02 * 6000.0) << "clamps carry the load";
   EXPECT_NEAR(r.clamp_fx, 0.0, 0.02 * 6000.0);
   EXPECT_LT(r.shaft_residual, 0.02 * 6000.0);
+  EXPECT_EQ(r.max_clamped_motion, 0.0) << "a clamped particle moved";
 }
 
 // A random packing is not symmetric, and with these coarse particles (one micro-contact
 // per ball) the ±ψ balls differ by ~15 %: what must hold exactly is that the model adds
 // no bias of its own. The mirrored packings must give the mirrored distribution.
 TEST(ElasticBearing, MirroredPackingsGiveTheMirroredDistribution) {
-  const StaticResult& r = static_result();
-  const double q = qmax(r.elastic);
-  for (std::size_t b = 0; b < r.elastic.psi.size(); ++b) {
-    const double psi = r.elastic.psi[b];
-    EXPECT_NEAR(load_at(r.mirrored, -psi), r.elastic.outer_Q[b], 0.01 * q)
+  const BallLoads& elastic = elastic_result().loads;
+  const auto& p = reduced_packings();
+  const BallLoads mirror = settled_elastic(mirrored(p.outer_and_housing), mirrored(p.inner)).loads;
+  const double q = qmax(elastic);
+  for (std::size_t b = 0; b < elastic.psi.size(); ++b) {
+    const double psi = elastic.psi[b];
+    EXPECT_NEAR(load_at(mirror, -psi), elastic.outer_Q[b], 0.01 * q)
         << "ball at ψ = " << psi * 180 / pi << "°";
   }
 }
 
 TEST(ElasticBearing, ElasticRingsCarryALowerQmaxThanRigidOnTheSamePackings) {
-  const StaticResult& r = static_result();
-  EXPECT_LT(qmax(r.elastic), qmax(r.rigid));
+  const BallLoads& elastic = elastic_result().loads;
+  const BallLoads rigid = settled_rigid();
+  EXPECT_LT(qmax(elastic), qmax(rigid));
   // ... and share it among more balls: the loaded zone does not shrink.
   auto loaded = [](const BallLoads& l) {
     return std::count_if(l.outer_Q.begin(), l.outer_Q.end(), [](double q) { return q > 6.0; });
   };
-  EXPECT_GE(loaded(r.elastic), loaded(r.rigid));
-}
-
-TEST(ElasticBearing, ClampsHold) {
-  EXPECT_EQ(static_result().max_clamped_motion, 0.0);
+  EXPECT_GE(loaded(elastic), loaded(rigid));
 }
 
 // The force loop sums in a fixed order whatever the thread count: 1 and 2 threads give the
