@@ -21,6 +21,12 @@ echo "== bearingsim bench_bonded (2000 steps) =="
 "$build/bin/bench_bonded" 2000
 echo "== bearingsim bench_elastic (2000 steps, 500 rad/s, Fr = -6 kN) =="
 for threads in 1 2; do "$build/bin/bench_elastic" 2000 26100 "$threads" | grep '^threads'; done
+# On a shared (loaded) machine libgomp's spinning barriers lose whole time slices when the
+# other thread is descheduled; sleeping waits cost ~µs per barrier (~1 % of a step) idle.
+echo "-- the same, OMP_WAIT_POLICY=passive --"
+for threads in 1 2; do
+  OMP_WAIT_POLICY=passive "$build/bin/bench_elastic" 2000 26100 "$threads" | grep '^threads'
+done
 
 echo "== LAMMPS $(dpkg-query -W -f='${Version}' lammps 2>/dev/null || echo '?') lammps-disks2d.in =="
 for np in 1 2; do
