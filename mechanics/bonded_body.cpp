@@ -178,9 +178,11 @@ void BondedBody::select_kernels() {
   }
   if (settings_.global_damping > 0) {
     kick_drift_ = &BondedBody::kick_drift<true>;
+    kick_only_ = &BondedBody::kick_only<true>;
     gather_kick_ = &BondedBody::gather_kick<true>;
   } else {
     kick_drift_ = &BondedBody::kick_drift<false>;
+    kick_only_ = &BondedBody::kick_only<false>;
     gather_kick_ = &BondedBody::gather_kick<false>;
   }
 }
@@ -368,6 +370,69 @@ void BondedBody::gather_kick(double h2, double h1, double dt) {
   }
 }
 
+template <bool kGlobalDamping>
+void BondedBody::kick_only(double h) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
+  const double ch = settings_.global_damping * h;
+  BONDED_OMP("omp for schedule(static)")
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    vx_[i] = kicked<kGlobalDamping>(vx_[i], fx_[i], inv_mx_[i], h, ch);
+    vy_[i] = kicked<kGlobalDamping>(vy_[i], fy_[i], inv_my_[i], h, ch);
+    w_[i] = kicked<kGlobalDamping>(w_[i], tq_[i], inv_j_[i], h, ch);
+  }
+}
+
+void BondedBody::kick(double h) {
+  const int nt = threads();
+  BONDED_OMP("omp parallel num_threads(nt)") {
+    (this->*kick_only_)(h);
+  }
+  (void)nt;
+}
+
+void BondedBody::kick_and_drift(double h, double dt) {
+  const int nt = threads();
+  BONDED_OMP("omp parallel num_threads(nt)") {
+    (this->*kick_drift_)(h, dt);
+  }
+  (void)nt;
+  forces_stale_ = true;
+}
+
+void BondedBody::drift(double dt) {
+  const int nt = threads();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
+  BONDED_OMP("omp parallel for num_threads(nt) schedule(static)")
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    x_[i] += vx_[i] * dt;
+    y_[i] += vy_[i] * dt;
+    th_[i] += w_[i] * dt;
+    turn(co_[i], si_[i], w_[i] * dt);
+  }
+  (void)nt;
+  forces_stale_ = true;
+}
+
+void BondedBody::add_bond_virial(std::span<double> sxx, std::span<double> sxy,
+                                 std::span<double> syx, std::span<double> syy) const {
+  for (std::size_t b = 0; b < bond_count(); ++b) {
+    const int i = bond_i_[b], j = bond_j_[b];
+    const double dx = x_[j] - x_[i], dy = y_[j] - y_[i];
+    const double share_i = radius_[i] / (radius_[i] + radius_[j]);
+    const double share_j = 1.0 - share_i;
+    const double fx = bond_fx_[b], fy = bond_fy_[b];  // on i; on j: minus
+    // i: r = share_i·d, f;  j: r = −share_j·d, −f: the same sign of f ⊗ d on both.
+    sxx[i] += fx * dx * share_i;
+    sxy[i] += fx * dy * share_i;
+    syx[i] += fy * dx * share_i;
+    syy[i] += fy * dy * share_i;
+    sxx[j] += fx * dx * share_j;
+    sxy[j] += fx * dy * share_j;
+    syx[j] += fy * dx * share_j;
+    syy[j] += fy * dy * share_j;
+  }
+}
+
 void BondedBody::compute_forces() {
   const int nt = threads();
   BONDED_OMP("omp parallel num_threads(nt)") {
@@ -435,6 +500,72 @@ double BondedBody::critical_time_step() const {
   if (lambda <= 0.0) return INFINITY;
   const double zeta = settings_.bond_damping_ratio;
   return 2.0 / std::sqrt(lambda) * (std::sqrt(1.0 + zeta * zeta) - zeta);
+}
+
+double BondedBody::spectral_time_step(int iterations) const {
+  const std::size_t n = size();
+  if (bond_count() == 0) return INFINITY;
+  BondedBody probe(*this);  // the state is perturbed on a copy
+  probe.settings_.bond_damping_ratio = 0.0;
+  probe.select_kernels();
+  probe.compute_forces();
+  const std::vector<double> f0x = probe.fx_, f0y = probe.fy_, f0t = probe.tq_;
+  // Scaled coordinates y = M^1/2 u; a fixed degree of freedom has inv mass 0 and stays 0.
+  std::vector<double> sx(n), sy(n), st(n), y(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    sx[i] = std::sqrt(inv_mx_[i]);
+    sy[i] = std::sqrt(inv_my_[i]);
+    st[i] = std::sqrt(inv_j_[i]);
+  }
+  // A deterministic start with every mode in it.
+  std::uint64_t seed = 0x9E3779B97F4A7C15ull;
+  auto uniform = [&] {
+    seed ^= seed << 13;
+    seed ^= seed >> 7;
+    seed ^= seed << 17;
+    return double(seed >> 11) * 0x1.0p-53 - 0.5;
+  };
+  for (double& v : y) v = uniform();
+  double lambda = 0.0, previous = 0.0;
+  int stable = 0;
+  for (int it = 0; it < iterations; ++it) {
+    double norm = 0.0;
+    for (double v : y) norm += v * v;
+    norm = std::sqrt(norm);
+    if (norm == 0.0) return INFINITY;
+    for (double& v : y) v /= norm;
+    // u = M^-1/2 y, scaled so that the largest displacement is 1e-7 mean radius.
+    double umax = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      umax = std::max({umax, std::abs(sx[i] * y[3 * i]), std::abs(sy[i] * y[3 * i + 1]),
+                       std::abs(st[i] * y[3 * i + 2]) * radius_[i]});
+    if (umax == 0.0) return INFINITY;
+    const double eps = 1e-7 * mean_radius_ / umax;
+    for (std::size_t i = 0; i < n; ++i)
+      probe.set_pose(i, x_[i] + eps * sx[i] * y[3 * i], y_[i] + eps * sy[i] * y[3 * i + 1],
+                     th_[i] + eps * st[i] * y[3 * i + 2]);
+    probe.compute_forces();
+    // z = M^-1/2 K u = −M^-1/2 (F − F0)/ε; Rayleigh quotient y·z / y·y.
+    double yz = 0.0, yy = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double zx = -sx[i] * (probe.fx_[i] - f0x[i]) / eps;
+      const double zy = -sy[i] * (probe.fy_[i] - f0y[i]) / eps;
+      const double zt = -st[i] * (probe.tq_[i] - f0t[i]) / eps;
+      yz += y[3 * i] * zx + y[3 * i + 1] * zy + y[3 * i + 2] * zt;
+      yy += y[3 * i] * y[3 * i] + y[3 * i + 1] * y[3 * i + 1] + y[3 * i + 2] * y[3 * i + 2];
+      y[3 * i] = zx;
+      y[3 * i + 1] = zy;
+      y[3 * i + 2] = zt;
+    }
+    lambda = yz / yy;
+    stable = std::abs(lambda - previous) < 2e-5 * std::abs(lambda) ? stable + 1 : 0;
+    if (stable >= 5) break;
+    previous = lambda;
+  }
+  if (!(lambda > 0.0)) return critical_time_step();
+  const double omega = 1.05 * std::sqrt(lambda);
+  const double zeta = settings_.bond_damping_ratio;
+  return 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
 }
 
 BondedEnergy BondedBody::energy() const {

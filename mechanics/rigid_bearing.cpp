@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mechanics/body_forces.hpp"
+
 namespace bearingsim::mechanics {
 namespace {
 
@@ -337,18 +339,8 @@ void RigidBearing::forces(const Law& law) {
       cage_torque_[c] -= cage_mass_ * g * pitch_radius_ * std::cos(cage_psi_[c]);
     shaft_fy_ -= shaft_mass_ * g;
   }
-  if (!config_.effects.centrifugal) {
-    // Per ball, not per contact: the inward force that cancels the orbit's centrifugal
-    // load, so the balls load the races as if they did not orbit.
-    for (int b = 0; b < Z; ++b) {
-      const double x = ball_x_[b], y = ball_y_[b];
-      const double rho2 = x * x + y * y;
-      const double vt = (x * ball_vy_[b] - y * ball_vx_[b]);       // ρ·v_t
-      const double scale = -ball_mass_ * vt * vt / (rho2 * rho2);  // −m·v_t²/ρ per unit ρ
-      ball_fx_[b] += scale * x;
-      ball_fy_[b] += scale * y;
-    }
-  }
+  if (!config_.effects.centrifugal)
+    cancel_centrifugal_load(ball_mass_, ball_x_, ball_y_, ball_vx_, ball_vy_, ball_fx_, ball_fy_);
   double shaft_torque = 0.0;
   if constexpr (kRecord) {
     micro_contacts_.clear();
