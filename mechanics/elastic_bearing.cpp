@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "mechanics/body_forces.hpp"
+#include "mechanics/race_search.hpp"
 
 namespace bearingsim::mechanics {
 namespace {
@@ -296,33 +297,15 @@ void ElasticBearing::rebuild_list(int race, int ball, double lx, double ly) {
   std::vector<double> old_ut;
   old_slot.swap(list.slot);
   old_ut.swap(list.tangential);
-  const double alpha = std::atan2(ly, lx);
-  auto scan = [&](double from, double to) {
-    auto first = std::lower_bound(r.angle.begin(), r.angle.end(), from);
-    for (auto it = first; it != r.angle.end() && *it <= to; ++it) {
-      const int s = int(it - r.angle.begin());
-      const double dx = lx - r.built_x[s], dy = ly - r.built_y[s];
-      const double cut = ball_radius_ + r.radius[s] + skin_;
-      if (dx * dx + dy * dy < cut * cut) list.slot.push_back(s);
-    }
-  };
-  const double lo = alpha - r.window, hi = alpha + r.window;
-  if (lo < -pi) {
-    scan(lo + 2 * pi, pi);
-    scan(-pi, hi);
-  } else if (hi > pi) {
-    scan(lo, pi);
-    scan(-pi, hi - 2 * pi);
-  } else {
-    scan(lo, hi);
-  }
-  std::sort(list.slot.begin(), list.slot.end());
-  list.tangential.assign(list.slot.size(), 0.0);
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < list.slot.size(); ++i) {
-    while (j < old_slot.size() && old_slot[j] < list.slot[i]) ++j;
-    if (j < old_slot.size() && old_slot[j] == list.slot[i]) list.tangential[i] = old_ut[j];
-  }
+  scan_race_window(
+      r.angle, lx, ly, r.window,
+      [&](int s) {
+        const double dx = lx - r.built_x[s], dy = ly - r.built_y[s];
+        const double cut = ball_radius_ + r.radius[s] + skin_;
+        return dx * dx + dy * dy < cut * cut;
+      },
+      list.slot);
+  carry_by_slot(old_slot, old_ut, list.slot, list.tangential, 0.0);
   list.built_x = lx;
   list.built_y = ly;
   list.built = true;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "mechanics/body_forces.hpp"
+#include "mechanics/race_search.hpp"
 
 namespace bearingsim::mechanics {
 namespace {
@@ -230,43 +231,24 @@ void RigidBearing::rebuild_list(int race, int ball, double lx, double ly) {
   NeighbourList& list = lists_[race][ball];
   std::vector<int> old_slot;
   std::vector<double> old_ut;
+  std::vector<int> old_index;
   old_slot.swap(list.slot);
   old_ut.swap(list.tangential);
-  const double alpha = std::atan2(ly, lx);
-  auto scan = [&](double from, double to) {
-    auto first = std::lower_bound(r.angle.begin(), r.angle.end(), from);
-    for (auto it = first; it != r.angle.end() && *it <= to; ++it) {
-      const int s = int(it - r.angle.begin());
-      const double dx = lx - r.local_x[s], dy = ly - r.local_y[s];
-      const double cut = ball_radius_ + r.radius[s] + skin_;
-      if (dx * dx + dy * dy < cut * cut) list.slot.push_back(s);
-    }
-  };
-  const double lo = alpha - r.window, hi = alpha + r.window;
-  if (lo < -pi) {
-    scan(lo + 2 * pi, pi);
-    scan(-pi, hi);
-  } else if (hi > pi) {
-    scan(lo, pi);
-    scan(-pi, hi - 2 * pi);
-  } else {
-    scan(lo, hi);
-  }
-  std::sort(list.slot.begin(), list.slot.end());
-  // Carry the contact history of pairs that stay in the list (both lists are sorted).
-  list.tangential.assign(list.slot.size(), 0.0);
-  std::vector<int> old_index;
   old_index.swap(list.ode_index);
-  list.ode_index.assign(list.slot.size(), -1);
-  const bool carry_index = old_index.size() == old_slot.size();
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < list.slot.size(); ++i) {
-    while (j < old_slot.size() && old_slot[j] < list.slot[i]) ++j;
-    if (j < old_slot.size() && old_slot[j] == list.slot[i]) {
-      list.tangential[i] = old_ut[j];
-      if (carry_index) list.ode_index[i] = old_index[j];
-    }
-  }
+  scan_race_window(
+      r.angle, lx, ly, r.window,
+      [&](int s) {
+        const double dx = lx - r.local_x[s], dy = ly - r.local_y[s];
+        const double cut = ball_radius_ + r.radius[s] + skin_;
+        return dx * dx + dy * dy < cut * cut;
+      },
+      list.slot);
+  // Carry the contact history (and the ODE form's index of it) of pairs that stay.
+  carry_by_slot(old_slot, old_ut, list.slot, list.tangential, 0.0);
+  if (old_index.size() == old_slot.size())
+    carry_by_slot(old_slot, old_index, list.slot, list.ode_index, -1);
+  else
+    list.ode_index.assign(list.slot.size(), -1);
   list.built_x = lx;
   list.built_y = ly;
   list.built = true;
