@@ -8,6 +8,7 @@
 
 #include "mechanics/body_forces.hpp"
 #include "mechanics/race_search.hpp"
+#include "mechanics/rolling_elements.hpp"
 
 namespace bearingsim::mechanics {
 namespace {
@@ -757,36 +758,15 @@ void ElasticBearing::clamp_reaction(double& fx, double& fy) const {
 }
 
 std::string ElasticBearing::check_state() const {
-  const int Z = geometry_.balls;
-  const double mean = mean_particle_radius_;
-  const double rmin = geometry_.inner_race_radius + ball_radius_ - 3.0 * mean;
-  const double rmax = geometry_.effective_outer_race_radius() - ball_radius_ + 3.0 * mean;
-  auto finite = [](double v) { return std::isfinite(v); };
-  std::ostringstream msg;
-  for (int b = 0; b < Z; ++b) {
-    if (!finite(ball_x_[b]) || !finite(ball_y_[b]) || !finite(ball_vx_[b]) ||
-        !finite(ball_vy_[b]) || !finite(ball_w_[b])) {
-      msg << "ball " << b << " has a non-finite position or velocity";
-      return msg.str();
-    }
-    const double rho_outer = std::hypot(ball_x_[b], ball_y_[b]);
-    const double rho_inner = std::hypot(ball_x_[b] - shaft_x_, ball_y_[b] - shaft_y_);
-    if (rho_outer > rmax || rho_inner < rmin) {
-      msg << "ball " << b << " left the bearing (sank "
-          << (rho_outer > rmax ? "into the outer race" : "into the inner race")
-          << " deeper than its particles' layer)";
-      return msg.str();
-    }
-  }
-  for (int c = 0; c < Z; ++c)
-    if (!finite(cage_psi_[c]) || !finite(cage_w_[c])) {
-      msg << "cage element " << c << " has a non-finite position or speed";
-      return msg.str();
-    }
-  if (!finite(shaft_x_) || !finite(shaft_y_) || !finite(shaft_vx_) || !finite(shaft_vy_))
-    return "the shaft has a non-finite position or velocity";
+  const RollingElementsState state{ball_x_, ball_y_,  ball_vx_, ball_vy_,  ball_w_,  cage_psi_,
+                                   cage_w_, shaft_x_, shaft_y_, shaft_vx_, shaft_vy_};
+  if (std::string problem = check_rolling_elements(geometry_, mean_particle_radius_, state);
+      !problem.empty())
+    return problem;
   // A ring particle that moved half a mean radius from its place has left the solid.
+  const double mean = mean_particle_radius_;
   const double limit2 = 0.25 * mean * mean;
+  std::ostringstream msg;
   const char* names[3] = {"outer ring", "inner ring", "housing"};
   std::vector<double> uv;
   for (int part : {part_outer_ring, part_inner_ring, part_housing}) {
@@ -795,8 +775,8 @@ std::string ElasticBearing::check_state() const {
       const double u2 = uv[2 * k] * uv[2 * k] + uv[2 * k + 1] * uv[2 * k + 1];
       if (!(u2 <= limit2)) {
         msg << names[part] << " particle " << k
-            << (finite(u2) ? " left its place by more than half a particle radius"
-                           : " has a non-finite position");
+            << (std::isfinite(u2) ? " left its place by more than half a particle radius"
+                                  : " has a non-finite position");
         return msg.str();
       }
     }
