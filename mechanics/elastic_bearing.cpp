@@ -323,33 +323,28 @@ void ElasticBearing::update_neighbours() {
     const double* py = bb.y().data();
     const double c = std::cos(shaft_angle_), s = std::sin(shaft_angle_);
     const bool inner = race == inner_race;
-    double moved2 = 0.0;
-    const std::size_t n = r.particle.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      const int i = r.particle[k];
-      double lx = px[i], ly = py[i];
+    // A layer particle in the race's frame (what to_frame does, with the shaft's angle
+    // taken once for the whole layer rather than per particle).
+    auto in_race_frame = [&](int i, double& lx, double& ly) {
+      lx = px[i];
+      ly = py[i];
       if (inner) {
         const double dx = lx - shaft_x_, dy = ly - shaft_y_;
         lx = c * dx + s * dy;
         ly = -s * dx + c * dy;
       }
+    };
+    double moved2 = 0.0;
+    const std::size_t n = r.particle.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      double lx, ly;
+      in_race_frame(r.particle[k], lx, ly);
       const double ex = lx - r.built_x[k], ey = ly - r.built_y[k];
       moved2 = std::max(moved2, ex * ex + ey * ey);
     }
     const bool race_moved = moved2 > layer_limit2;
-    if (race_moved) {
-      for (std::size_t k = 0; k < n; ++k) {
-        const int i = r.particle[k];
-        double lx = px[i], ly = py[i];
-        if (inner) {
-          const double dx = lx - shaft_x_, dy = ly - shaft_y_;
-          lx = c * dx + s * dy;
-          ly = -s * dx + c * dy;
-        }
-        r.built_x[k] = lx;
-        r.built_y[k] = ly;
-      }
-    }
+    if (race_moved)
+      for (std::size_t k = 0; k < n; ++k) in_race_frame(r.particle[k], r.built_x[k], r.built_y[k]);
     for (int b = 0; b < geometry_.balls; ++b) {
       double lx, ly;
       ball_local(race, b, lx, ly);
