@@ -14,6 +14,7 @@
 #include <map>
 #include <thread>
 
+#include "cli_helpers.hpp"
 #include "output/h5file.hpp"
 #include "summary_checks.hpp"
 
@@ -21,34 +22,11 @@ namespace fs = std::filesystem;
 using bearingsim::app::testing::vertical_sum;
 using nlohmann::json;
 
+using bearingsim::app::testing::cli;
+using bearingsim::app::testing::CliResult;
+using bearingsim::app::testing::fresh_dir;
+
 namespace {
-
-struct Result {
-  int code = -1;
-  std::string err;
-};
-
-// Runs the CLI with stderr captured; stdout discarded.
-Result cli(const std::string& args) {
-  const fs::path err_file =
-      fs::temp_directory_path() / ("bearingsim_cli_" + std::to_string(getpid()) + ".err");
-  const std::string cmd =
-      std::string(BEARINGSIM_CLI) + " " + args + " >/dev/null 2>" + err_file.string();
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  fs::remove(err_file);
-  return r;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("bearingsim_test_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d;
-}
 
 // A small, quick version of the default scene (coarse rings, short).
 const std::string kSmall =
@@ -65,7 +43,8 @@ TEST(Cli, BadInputExitsWithTwoAndOneLine) {
         "run --set bearing.balls=40", "run /nonexistent/scene.toml", "run --set time.dt=1e-5",
         "run --bogus-flag"}) {
     SCOPED_TRACE(args);
-    const Result r = cli(args + " --out " + out.string() + " --set rings.particles=3000 --quiet");
+    const CliResult r =
+        cli(args + " --out " + out.string() + " --set rings.particles=3000 --quiet");
     EXPECT_EQ(r.code, 2) << r.err;
     // One line, saying it is an error.
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -73,14 +52,15 @@ TEST(Cli, BadInputExitsWithTwoAndOneLine) {
     EXPECT_FALSE(fs::exists(out / "summary.json"));
     EXPECT_FALSE(fs::exists(out / "results.h5"));
   }
-  const Result dt = cli("run --set time.dt=1e-5 --set rings.particles=3000 --out " + out.string());
+  const CliResult dt =
+      cli("run --set time.dt=1e-5 --set rings.particles=3000 --out " + out.string());
   EXPECT_NE(dt.err.find("time.dt"), std::string::npos) << dt.err;
   EXPECT_NE(dt.err.find("stable limit"), std::string::npos) << dt.err;
 }
 
 TEST(Cli, ShortRunWritesTheDocumentedLayout) {
   const fs::path out = fresh_dir("run");
-  const Result r = cli("run " + kSmall + " --out " + out.string());
+  const CliResult r = cli("run " + kSmall + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(out / "summary.json");
   const json s = json::parse(in);
@@ -165,8 +145,8 @@ std::string run_capture(const std::string& cmd) {
 
 TEST(Cli, ExportedNetlistRunsInNgspiceAloneAndGivesTheNativeResistance) {
   const fs::path out = fresh_dir("netlists");
-  const Result r = cli("run " + kSmall + " --out " + out.string() + " --netlists " +
-                       (out / "cir").string() + " --set electrical.netlists_from=0.0005");
+  const CliResult r = cli("run " + kSmall + " --out " + out.string() + " --netlists " +
+                          (out / "cir").string() + " --set electrical.netlists_from=0.0005");
   ASSERT_EQ(r.code, 0) << r.err;
   auto file = bearingsim::output::H5File::open_read_only(out / "results.h5");
   const auto R = file.read_double_series("/observables/resistance");
@@ -189,8 +169,8 @@ TEST(Cli, ExportedNetlistRunsInNgspiceAloneAndGivesTheNativeResistance) {
 TEST(Cli, NetlistCommandWritesTheNetworkAtAnInstant) {
   const fs::path out = fresh_dir("netlist_cmd");
   fs::create_directories(out);
-  const Result r = cli("netlist --at 0.0004 --out " + (out / "bearing.cir").string() +
-                       " --quiet --set rings.particles=3000 --set time.dt=2e-8");
+  const CliResult r = cli("netlist --at 0.0004 --out " + (out / "bearing.cir").string() +
+                          " --quiet --set rings.particles=3000 --set time.dt=2e-8");
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(out / "bearing.cir");
   const std::string text((std::istreambuf_iterator<char>(in)), {});
@@ -243,7 +223,7 @@ TEST(Cli, BackendFailingMidRunNamesItselfAndKeepsTheResults) {
 
 TEST(Cli, LoadSweepTabulatesResistanceFallingWithLoad) {
   const fs::path out = fresh_dir("sweep");
-  const Result r = cli("sweep " + kSmall + " --vary load.Fr=-2000,-8000 --out " + out.string());
+  const CliResult r = cli("sweep " + kSmall + " --vary load.Fr=-2000,-8000 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(out / "sweep.json");
   const json table = json::parse(in);
@@ -260,7 +240,8 @@ TEST(Cli, EveryBackendGivesTheSameResistanceOnEverySample) {
   std::map<std::string, std::vector<double>> series;
   for (const char* backend : {"native", "ngspice", "ngspice-batch"}) {
     const fs::path out = fresh_dir(std::string("agree_") + backend);
-    const Result r = cli("run " + kSmall + " --electrical " + backend + " --out " + out.string());
+    const CliResult r =
+        cli("run " + kSmall + " --electrical " + backend + " --out " + out.string());
     ASSERT_EQ(r.code, 0) << backend << ": " << r.err;
     series[backend] = bearingsim::output::H5File::open_read_only(out / "results.h5")
                           .read_double_series("/observables/resistance")
@@ -287,8 +268,9 @@ TEST(Cli, StudyOfAStaticSceneMeasuresErrorAgainstKinsolAndMarksTheParetoFront) {
   const fs::path out = fresh_dir("study");
   const std::string scene =
       std::string(BEARINGSIM_TEST_DATA_DIR) + "/scenes/6208_rigid_static.toml";
-  const Result r = cli("study " + scene + " --vary time.dt=2e-8,8e-8 --set rings.particles=3000 " +
-                       "--set output.effective_law=false --quiet --out " + out.string());
+  const CliResult r =
+      cli("study " + scene + " --vary time.dt=2e-8,8e-8 --set rings.particles=3000 " +
+          "--set output.effective_law=false --quiet --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(out / "study.json");
   const json t = json::parse(in);

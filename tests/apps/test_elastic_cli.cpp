@@ -13,38 +13,17 @@
 #include <regex>
 #include <set>
 
+#include "cli_helpers.hpp"
 #include "output/h5file.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+using bearingsim::app::testing::cli;
+using bearingsim::app::testing::CliResult;
+using bearingsim::app::testing::fresh_dir;
+
 namespace {
-
-struct Result {
-  int code = -1;
-  std::string err;
-};
-
-Result cli(const std::string& args) {
-  const fs::path err_file =
-      fs::temp_directory_path() / ("bearingsim_elastic_" + std::to_string(getpid()) + ".err");
-  const std::string cmd =
-      std::string(BEARINGSIM_CLI) + " " + args + " >/dev/null 2>" + err_file.string();
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  fs::remove(err_file);
-  return r;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("bearingsim_elastic_test_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d;
-}
 
 const std::string kScene =
     std::string(BEARINGSIM_TEST_DATA_DIR) + "/scenes/6208_elastic_static.toml";
@@ -62,7 +41,7 @@ TEST(ElasticCli, BadElasticKeysExitWithTwoAndOneLine) {
         "housing.clamp_half_width=0", "rings.mode=\"soft\"", "housing.clamp_centres=[\"a\"]",
         "time.initial_state=\"equilibrium\"", "time.dt=1e-7"}) {
     SCOPED_TRACE(set);
-    const Result r =
+    const CliResult r =
         cli("run " + kScene + " " + kSmall + " --set " + set + " --out " + out.string());
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -70,18 +49,18 @@ TEST(ElasticCli, BadElasticKeysExitWithTwoAndOneLine) {
     EXPECT_FALSE(fs::exists(out / "summary.json"));
   }
   // The stress field needs elastic rings.
-  const Result rigid =
+  const CliResult rigid =
       cli("run --set effects.stress=true --set rings.particles=3000 --quiet --out " + out.string());
   EXPECT_EQ(rigid.code, 2) << rigid.err;
   EXPECT_NE(rigid.err.find("effects.stress"), std::string::npos) << rigid.err;
   // The static solver is rigid-only.
-  const Result kinsol = cli("static " + kScene + " " + kSmall + " --out " + out.string());
+  const CliResult kinsol = cli("static " + kScene + " " + kSmall + " --out " + out.string());
   EXPECT_EQ(kinsol.code, 2) << kinsol.err;
 }
 
 TEST(ElasticCli, RunWritesParticleFieldsAndXdmf) {
   const fs::path out = fresh_dir("run");
-  const Result r = cli("run " + kScene + " " + kSmall + " --out " + out.string());
+  const CliResult r = cli("run " + kScene + " " + kSmall + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(out / "summary.json");
   const json s = json::parse(in);

@@ -12,10 +12,13 @@
 #include <limits>
 #include <sstream>
 
+#include "cli_helpers.hpp"
 #include "output/h5file.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+using bearingsim::app::testing::fresh_dir;
 
 namespace {
 
@@ -23,13 +26,6 @@ int run_cli(const std::string& args) {
   const std::string cmd = std::string(BEARINGSIM_CLI) + " " + args + " >/dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("bearingsim_lub_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d;
 }
 
 json summary_of(const fs::path& out) {
