@@ -601,7 +601,8 @@ double ElasticBearing::potential_energy(const Law& law) const {
       }
     }
   }
-  for (int b = 0; b < geometry_.balls; ++b) {
+  const int cage_balls = config_.base.effects.cage ? geometry_.balls : 0;  // as the forces
+  for (int b = 0; b < cage_balls; ++b) {
     for (int side = 0; side < 2; ++side) {
       const int c = side == 0 ? (b + geometry_.balls - 1) % geometry_.balls : b;
       const double cx = pitch_radius_ * std::cos(cage_psi_[c]);
