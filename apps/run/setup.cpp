@@ -106,44 +106,32 @@ void read_drive(const Scene& scene, ElectricalPlan& el) {
     throw SceneError(
         "drive.model: an inverter drive needs lubricated contacts (lubrication.model = \"film\"): "
         "a dry bearing has no film to charge");
+  // Every constant bound (positive, >= 0, [0, 1]) is the key table's and was checked when the
+  // scene was read; only the bounds that tie keys together are checked here.
   coupling::DriveSettings& d = el.drive_settings;
-  auto finite = [&](const std::string& key, auto ok, const char* problem) {
-    const double v = scene.number(key);
-    require(std::isfinite(v) && ok(v), key, problem, v);
-    return v;
-  };
-  auto positive = [](double v) { return v > 0.0; };
-  auto non_negative = [](double v) { return v >= 0.0; };
-  d.inverter.dc_link_voltage = finite("drive.dc_link_voltage", positive, "must be positive");
-  d.inverter.switching_frequency =
-      finite("drive.switching_frequency", positive, "must be positive");
-  d.inverter.rise_time = finite("drive.rise_time", positive, "must be positive");
+  d.inverter.dc_link_voltage = scene.number("drive.dc_link_voltage");
+  d.inverter.switching_frequency = scene.number("drive.switching_frequency");
+  d.inverter.rise_time = scene.number("drive.rise_time");
   require(d.inverter.rise_time < 0.5 / d.inverter.switching_frequency, "drive.rise_time",
           "must be shorter than half a switching period 1/(2·drive.switching_frequency)",
           d.inverter.rise_time);
-  d.inverter.modulation_index = finite(
-      "drive.modulation_index", [](double v) { return v >= 0.0 && v <= 1.0; }, "must be in [0, 1]");
-  d.inverter.output_frequency = finite("drive.output_frequency", non_negative, "must be >= 0");
+  d.inverter.modulation_index = scene.number("drive.modulation_index");
+  d.inverter.output_frequency = scene.number("drive.output_frequency");
   d.periods = int_key(scene, "drive.periods");
   d.points_per_period = int_key(scene, "drive.points_per_period");
   el.drive_stride = int_key(scene, "drive.sample_stride");
   el.drive_from = scene.number("drive.from");
-  require(!std::isnan(el.drive_from), "drive.from", "must be a number", el.drive_from);
   if (el.drive_from < 0.0) el.drive_from = el.statistics_from;
-  d.motor.winding_rotor =
-      finite("motor.winding_rotor_capacitance", positive, "must be a positive capacitance");
-  d.motor.winding_frame =
-      finite("motor.winding_frame_capacitance", positive, "must be a positive capacitance");
-  d.motor.rotor_frame =
-      finite("motor.rotor_frame_capacitance", positive, "must be a positive capacitance");
+  d.motor.winding_rotor = scene.number("motor.winding_rotor_capacitance");
+  d.motor.winding_frame = scene.number("motor.winding_frame_capacitance");
+  d.motor.rotor_frame = scene.number("motor.rotor_frame_capacitance");
   d.motor.bearings = int_key(scene, "motor.bearings");
-  d.breakdown_field = finite("lubrication.breakdown_field", positive, "must be positive");
-  d.threshold_floor = finite("lubrication.threshold_floor", non_negative, "must be >= 0");
-  d.arc_voltage = finite("lubrication.arc_voltage", non_negative, "must be >= 0");
-  d.arc_resistance = finite("lubrication.arc_resistance", positive, "must be positive");
-  d.extinction_current = finite("lubrication.extinction_current", non_negative, "must be >= 0");
-  d.harmful_current_density =
-      finite("lubrication.harmful_current_density", positive, "must be positive");
+  d.breakdown_field = scene.number("lubrication.breakdown_field");
+  d.threshold_floor = scene.number("lubrication.threshold_floor");
+  d.arc_voltage = scene.number("lubrication.arc_voltage");
+  d.arc_resistance = scene.number("lubrication.arc_resistance");
+  d.extinction_current = scene.number("lubrication.extinction_current");
+  d.harmful_current_density = scene.number("lubrication.harmful_current_density");
   // The arc must go out below any threshold it could strike at: with a floor, every
   // threshold is at least the floor (a film's own E_bd·h_min is checked by the solver).
   const double extinction = d.arc_voltage + d.arc_resistance * d.extinction_current;

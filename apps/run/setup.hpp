@@ -19,26 +19,28 @@
 
 namespace bearingsim::app {
 
+// The plans hold no defaults of their own: plan_run fills every member from the scene, whose
+// defaults are the key table's (apps/scene/scene.cpp) and nowhere else. Members start zeroed.
 struct OutputPlan {
-  double interval = 1e-4;                 // [s]
+  double interval = 0.0;                  // [s]
   std::vector<double> snapshots;          // [s]
   std::vector<double> skipped_snapshots;  // [s] asked for, but past time.duration
-  int flush_frames = 32;
+  int flush_frames = 0;
   bool effective_law = false;
-  double progress_interval = 2.0;  // [s] of wall time
+  double progress_interval = 0.0;  // [s] of wall time
 };
 
 struct ElectricalPlan {
-  bool enabled = true;
-  std::string model = "paper", backend = "native";
-  double sample_rate = 50e3;              // [Hz]
-  double conductivity = 5.8e7;            // [S/m] of the balls
-  double ring_conductivity = 5.8e7;       // [S/m] of the rings (hertz_constriction)
-  double film_resistance_area = 0.0;      // [Ω·m²] (hertz_constriction)
-  double spot_angle = 3.141592653589793;  // [rad]
-  int spectrum_peaks = 5;
-  double statistics_from = 0.0;                    // [s], resolved (never negative)
-  double netlists_from = 0.0, netlists_to = 1e30;  // [s]
+  bool enabled = false;
+  std::string model, backend;
+  double sample_rate = 0.0;           // [Hz]
+  double conductivity = 0.0;          // [S/m] of the balls
+  double ring_conductivity = 0.0;     // [S/m] of the rings (hertz_constriction)
+  double film_resistance_area = 0.0;  // [Ω·m²] (hertz_constriction)
+  double spot_angle = 0.0;            // [rad]
+  int spectrum_peaks = 0;
+  double statistics_from = 0.0;                   // [s], resolved (never negative)
+  double netlists_from = 0.0, netlists_to = 0.0;  // [s]
   // lubrication.model = "film": the lubricated contacts (measurement frequency included).
   bool lubricated = false;
   coupling::LubricationSettings lubrication;
@@ -47,18 +49,18 @@ struct ElectricalPlan {
   // sample (docs/model.md §14).
   bool drive = false;
   coupling::DriveSettings drive_settings;
-  int drive_stride = 1;
+  int drive_stride = 0;
   double drive_from = 0.0;  // [s], resolved (never negative)
 };
 
 // One [[defects]] entry, checked (docs/model.md §10.2).
 struct DefectPlan {
-  std::string kind;     // outer_race_spall, inner_race_spall, ball_spall, crack
-  double angle = 0.0;   // [rad] as in the scene: ψ from the load direction
-  double width = 1e-3;  // [m]
-  double depth = 5e-5;  // [m]
-  int ball = 0;         // ball_spall
-  int race = 0;         // mechanics::RaceId: the race of a spall or crack
+  std::string kind;    // outer_race_spall, inner_race_spall, ball_spall, crack
+  double angle = 0.0;  // [rad] as in the scene: ψ from the load direction
+  double width = 0.0;  // [m]
+  double depth = 0.0;  // [m]
+  int ball = 0;        // ball_spall
+  int race = 0;        // mechanics::RaceId: the race of a spall or crack
   double length = 0.0, below_surface = 0.0, orientation = 0.0;  // crack [m, m, rad]
 };
 
@@ -76,12 +78,12 @@ struct RunPlan {
   mechanics::ElasticSettings elastic_settings;
   int housing_particles_planned = 0;  // of outer_packing's count
   std::filesystem::path packing_cache;
-  double dt = 1e-8, duration = 0.012;
-  std::string integrator = "verlet";
+  double dt = 0.0, duration = 0.0;
+  std::string integrator;
   mechanics::IntegratorOptions integrator_options;
   bool stop_when_settled = false;
   bool start_from_equilibrium = false;
-  double settle_tolerance = 1e-6;
+  double settle_tolerance = 0.0;
   OutputPlan output;
   ElectricalPlan electrical;
   std::vector<std::string> effects_on;  // what runs, for the summary

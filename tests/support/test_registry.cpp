@@ -15,7 +15,7 @@ struct Shape {
   virtual double area() const = 0;
 };
 struct Square final : Shape {
-  explicit Square(double side) : side(side) {}
+  explicit Square(double edge) : side(edge) {}
   double area() const override { return side * side; }
   double side;
 };
