@@ -9,28 +9,19 @@
 #include <numbers>
 
 #include "coupling/bearing_circuit.hpp"
+#include "race_6208.hpp"
 
 using namespace bearingsim;
 using namespace bearingsim::coupling;
+using bearingsim::coupling::test::agm_elliptic_k;
 constexpr double pi = std::numbers::pi;
 
 namespace {
 
-double agm_elliptic_k(double k) {
-  double a = 1.0, b = std::sqrt(1.0 - k * k);
-  for (int i = 0; i < 40; ++i) {
-    const double m = 0.5 * (a + b);
-    b = std::sqrt(a * b);
-    a = m;
-  }
-  return pi / (2.0 * a);
-}
-
 const mechanics::Material steel{"steel", 210e9, 0.3, 7800, 5.8e7};
 
 ContactGeometry race(bool inner) {
-  return race_contact_geometry(0.0063, inner ? 0.024 : 0.0366, inner ? +1 : -1, 0.52,
-                               reduced_modulus(steel, steel));
+  return test::race_6208(inner, steel);
 }
 
 // tests/coupling/film_gap_reference.py: race, Q, h_c, h_m, a, b, δ, ∫dA/h outside the ellipse.

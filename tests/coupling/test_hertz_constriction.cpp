@@ -8,30 +8,19 @@
 #include <numbers>
 
 #include "coupling/bearing_circuit.hpp"
+#include "race_6208.hpp"
 
 using namespace bearingsim;
 using namespace bearingsim::coupling;
+using bearingsim::coupling::test::agm_elliptic_k;
 constexpr double pi = std::numbers::pi;
 
 namespace {
 
-// K(e) = π/(2·AGM(1, √(1 − e²))): independent of std::comp_ellint_1.
-double agm_elliptic_k(double e) {
-  double a = 1.0, b = std::sqrt(1.0 - e * e);
-  for (int i = 0; i < 40; ++i) {
-    const double m = 0.5 * (a + b);
-    b = std::sqrt(a * b);
-    a = m;
-  }
-  return pi / (2.0 * a);
-}
-
 const mechanics::Material steel{"steel_52100", 210e9, 0.3, 7810, 4.57e6};
 
-// The 6208's races (ball 6.3 mm, races 24 and 36.6 mm, conformity 0.52).
 ContactGeometry race(bool inner) {
-  return race_contact_geometry(0.0063, inner ? 0.024 : 0.0366, inner ? +1 : -1, 0.52,
-                               reduced_modulus(steel, steel));
+  return test::race_6208(inner, steel);
 }
 
 ConductionParameters parameters(double film = 0.0) {

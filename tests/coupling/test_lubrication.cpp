@@ -9,6 +9,7 @@
 
 #include "coupling/bearing_circuit.hpp"
 #include "coupling/lubrication.hpp"
+#include "race_6208.hpp"
 
 using namespace bearingsim;
 using namespace bearingsim::coupling;
@@ -22,7 +23,7 @@ mechanics::Material steel() {
 
 // 6208 inner contact: r_b = 6.3 mm on R_i = 24 mm, groove conformity 0.52, steel on steel.
 ContactGeometry inner_6208() {
-  return race_contact_geometry(0.0063, 0.024, +1, 0.52, reduced_modulus(steel(), steel()));
+  return test::race_6208(true, steel());
 }
 ContactGeometry outer_6208() {
   return race_contact_geometry(0.0063, 0.0366, -1, 0.52, reduced_modulus(steel(), steel()));
