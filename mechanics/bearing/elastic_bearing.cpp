@@ -416,14 +416,7 @@ double ElasticBearing::potential_energy(const Law& law) const {
       const NeighbourList& list = lists_[race][b];
       for (std::size_t k = 0; k < list.slot.size(); ++k) {
         const int s = list.slot[k], i = r.particle[s];
-        const RollingElements& el = elements_;
-        const double delta =
-            el.ball_flat[b].present
-                ? flat_ball_contact(el.ball_flat[b], el.ball_angle[b], el.ball_x[b], el.ball_y[b],
-                                    el.ball_radius, bb.x()[i], bb.y()[i], r.radius[s])
-                      .delta
-                : el.ball_radius + r.radius[s] -
-                      std::hypot(el.ball_x[b] - bb.x()[i], el.ball_y[b] - bb.y()[i]);
+        const double delta = elements_.particle_overlap(b, bb.x()[i], bb.y()[i], r.radius[s]);
         e = add_contact_energy(law, r.with_ball[s], delta, list.tangential[k], e);
       }
     }

@@ -245,12 +245,7 @@ double RigidBearing::potential_energy(const Law& law) const {
           px = el.shaft_x + cs * lx - sn * ly;
           py = el.shaft_y + sn * lx + cs * ly;
         }
-        const double delta =
-            el.ball_flat[b].present
-                ? flat_ball_contact(el.ball_flat[b], el.ball_angle[b], el.ball_x[b], el.ball_y[b],
-                                    el.ball_radius, px, py, r.radius[s])
-                      .delta
-                : el.ball_radius + r.radius[s] - std::hypot(el.ball_x[b] - px, el.ball_y[b] - py);
+        const double delta = el.particle_overlap(b, px, py, r.radius[s]);
         e = add_contact_energy(law, r.with_ball[s], delta, list.tangential[k], e);
       }
     }

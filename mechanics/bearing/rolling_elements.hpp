@@ -110,6 +110,15 @@ struct RollingElements {
   // e plus the ball–cage contacts' spring energy (added in the order of the contacts).
   template <class Law>
   double add_ball_cage_energy(const Law& law, bool cage_on, double e) const;
+  // Overlap of ball b with a race particle of radius `radius` at (px, py): through its flat
+  // where the ball has one (docs/model.md, ball spalls), else of two disks. For the energy;
+  // the force loops take the contact's normal and arms from the same geometry.
+  double particle_overlap(int b, double px, double py, double radius) const {
+    return ball_flat[b].present ? flat_ball_contact(ball_flat[b], ball_angle[b], ball_x[b],
+                                                    ball_y[b], ball_radius, px, py, radius)
+                                      .delta
+                                : ball_radius + radius - std::hypot(ball_x[b] - px, ball_y[b] - py);
+  }
 
   // The watchdog: empty when all is well, else a description naming the element. A ball
   // may sink into a race by three mean particle radii (half the race layer searched).
