@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <tuple>
 
@@ -82,16 +83,25 @@ Deck make_transient_deck(const Network& network, const TransientOptions& options
   // joins to ground are tied, as for an AC solve.
   Deck deck = make_deck(network, Analysis::ac);
   deck.analysis = Analysis::dc;  // no ".option noopac": there is no operating point anyway
-  // interp: the output at the report times, not at ngspice's own steps (by linear
-  // interpolation between them: see transient_command). Tolerances: reltol as asked
-  // (ngspice's default is 1e-3), abstol for currents, vntol for voltages; chgtol (1e-14 C by
-  // default, the charge of 40 pF at 0.25 mV) out of the way; trtol = 1 trusts the truncation
-  // error estimate as it is (its default 7 lets steps grow sevenfold past it).
-  deck.extra_cards = {".options interp reltol=" + spice_number(options.relative_tolerance) +
+  // ngspice's own time points come back (linearly interpolated onto the report times here,
+  // as its `interp` option would: see transient_command; that option, once set, would outlive
+  // the deck in the in-process simulator), and on them the arcs' currents are resolved
+  // (gap_discharges). Tolerances: reltol as asked (ngspice's default is 1e-3), abstol for
+  // currents, vntol for voltages; chgtol (1e-14 C by default, the charge of 40 pF at
+  // 0.25 mV) out of the way; trtol = 1 trusts the truncation error estimate as it is (its
+  // default 7 lets steps grow sevenfold past it).
+  const double reltol = options.gaps.empty()
+                            ? options.relative_tolerance
+                            : std::max(options.relative_tolerance, kGapRelativeTolerance);
+  deck.extra_cards = {".options reltol=" + spice_number(reltol) +
                       " abstol=" + spice_number(options.absolute_tolerance) + " vntol=" +
                       spice_number(options.absolute_tolerance) + " chgtol=1e-22 trtol=1"};
   add_breakdown_gaps(deck, network, options.gaps);
   return deck;
+}
+
+namespace {
+constexpr double kSwitchOffOhms = 1e15;
 }
 
 // Each breakdown gap (BreakdownGap) as ngspice's voltage-controlled switches, one per
@@ -112,7 +122,8 @@ void add_breakdown_gaps(Deck& deck, const Network& network, const std::vector<Br
     deck.extra_cards.push_back("* breakdown gap across " + gap.capacitor);
     deck.extra_cards.push_back(".model sw_" + id + " sw(vt=" + spice_number(0.5 * (on + off)) +
                                " vh=" + spice_number(0.5 * (on - off)) +
-                               " ron=" + spice_number(gap.arc_resistance) + " roff=1e15)");
+                               " ron=" + spice_number(gap.arc_resistance) +
+                               " roff=" + spice_number(kSwitchOffOhms) + ")");
     for (const auto& [polarity, from, to] : {std::tuple{"p", a, b}, std::tuple{"n", b, a}}) {
       const std::string inner = id + polarity;
       deck.extra_cards.push_back("s_" + inner + " " + from + " " + inner + " " + from + " " + to +
@@ -123,28 +134,67 @@ void add_breakdown_gaps(Deck& deck, const Network& network, const std::vector<Br
   }
 }
 
-// Discharges seen in the sampled gap voltages: a step in which |v| falls by more than half
-// the way from the threshold to the extinction voltage is a discharge (ngspice reports only
-// at the report times, and an arc lasts far less than a step): start and end are the step's
-// ends, the charge and energy those the film's capacitance gave up.
-std::vector<Discharge> sampled_discharges(const Network& network, const TransientSolution& s,
-                                          const std::vector<BreakdownGap>& gaps) {
+// The discharges through the gaps, read on ngspice's own time points: a gap burns where one
+// of its switches conducts (|i| of its series source above half the extinction current; an
+// open switch passes |v|/1e15 Ω, picoamperes). Start: the first point it conducts; end: the
+// first point it no longer does; |v| at breakdown: the gap's voltage at the point before the
+// start; the charge ∫|i| dt and the energy ∫ v·i dt by the trapezoid rule over the steps
+// taken with the switch on.
+std::vector<Discharge> gap_discharges(const Network& network, const Deck& deck,
+                                      const std::map<std::string, std::vector<double>>& raw,
+                                      const std::vector<BreakdownGap>& gaps,
+                                      const std::string& backend) {
+  auto series = [&](const std::string& name) -> const std::vector<double>& {
+    auto found = raw.find(name);
+    if (found == raw.end()) throw BackendError(backend, "ngspice returned no vector " + name);
+    return found->second;
+  };
+  const std::vector<double>& time = series("time");
+  const std::vector<double> zero(time.size(), 0.0);
+  auto node = [&](NodeId n) -> const std::vector<double>& {
+    return n == kGround ? zero : series("v(" + deck.names.nodes[n] + ")");
+  };
   std::vector<Discharge> found;
   for (std::size_t k = 0; k < gaps.size(); ++k) {
     const Element& c = network.element(network.element_index(gaps[k].capacitor));
-    const double drop = 0.5 * (gaps[k].threshold_voltage - gaps[k].extinction_voltage());
-    for (std::size_t i = 1; i < s.time.size(); ++i) {
-      const double v0 = s.voltage(i - 1, c.plus) - s.voltage(i - 1, c.minus);
-      const double v1 = s.voltage(i, c.plus) - s.voltage(i, c.minus);
-      if (std::abs(v0) - std::abs(v1) <= drop || v0 * v1 < 0.0) continue;
-      Discharge d;
-      d.gap = k;
-      d.start = s.time[i - 1];
-      d.end = s.time[i];
-      d.voltage = std::abs(v0);
-      d.charge = c.value * (std::abs(v0) - std::abs(v1));
-      d.energy = 0.5 * c.value * (v0 * v0 - v1 * v1);
-      found.push_back(d);
+    const std::vector<double>&a = node(c.plus), &b = node(c.minus);
+    const std::string id = "bdgap" + std::to_string(k);
+    const std::vector<double>&forward = series("i(v_" + id + "p)"),
+          &backward = series("i(v_" + id + "n)");
+    const double floor = gaps[k].extinction_current > 0.0
+                             ? 0.5 * gaps[k].extinction_current
+                             : 1e3 * gaps[k].threshold_voltage / kSwitchOffOhms;
+    std::optional<Discharge> burning;
+    double last_i = 0.0, last_p = 0.0;
+    for (std::size_t j = 0; j < time.size(); ++j) {
+      const double i = forward[j] - backward[j], v = a[j] - b[j];
+      const bool on = std::abs(forward[j]) > floor || std::abs(backward[j]) > floor;
+      if (on && !burning) {
+        const double before = j > 0 ? a[j - 1] - b[j - 1] : 0.0;
+        burning = Discharge{k, time[j], time[j], std::abs(before), std::abs(i), 0.0, 0.0};
+        // The step into time[j] was taken with the switch on: its first trapezoid starts
+        // from the arc's current at the voltage before it.
+        if (j > 0) {
+          last_i = (before - std::copysign(gaps[k].arc_voltage, before)) / gaps[k].arc_resistance;
+          last_p = before * last_i;
+        }
+      }
+      if (on && j > 0) {
+        const double dt = time[j] - time[j - 1];
+        burning->charge += 0.5 * (std::abs(i) + std::abs(last_i)) * dt;
+        burning->energy += 0.5 * (v * i + last_p) * dt;
+        burning->peak_current = std::max(burning->peak_current, std::abs(i));
+      } else if (!on && burning) {
+        burning->end = time[j];
+        found.push_back(*burning);
+        burning.reset();
+      }
+      last_i = i;
+      last_p = v * i;
+    }
+    if (burning) {
+      burning->end = time.back();
+      found.push_back(*burning);
     }
   }
   std::sort(found.begin(), found.end(),
@@ -153,48 +203,83 @@ std::vector<Discharge> sampled_discharges(const Network& network, const Transien
 }
 
 std::string transient_command(const TransientOptions& options) {
-  // At most step/50 per ngspice step: `interp` interpolates linearly, an error of h²/8·v''
+  // At most step/50 per ngspice step: the report times interpolate linearly between its
+  // points, an error of h²/8·v''
   // (measured on an RC under a sine, 100 report times per period: 2e-4 of the amplitude
   // with h = step, 3e-7 with step/50, as h² says).
   return "tran " + spice_number(options.step) + " " + spice_number(options.stop_time) + " 0 " +
          spice_number(options.step / 50.0) + " uic";
 }
 
+namespace {
+
+// ngspice's own time points onto the report times, linearly, as its `interp` option does.
+std::map<std::string, std::vector<double>> at_report_times(
+    const std::map<std::string, std::vector<double>>& raw, const std::vector<double>& report,
+    const std::string& backend) {
+  const auto time_vector = raw.find("time");
+  if (time_vector == raw.end()) throw BackendError(backend, "ngspice returned no vector time");
+  const std::vector<double>& t = time_vector->second;
+  if (t.size() < 2 || !std::is_sorted(t.begin(), t.end()) ||
+      t.back() < report.back() * (1.0 - 1e-12))
+    throw BackendError(backend, "ngspice's time points do not cover the transient");
+  std::vector<std::size_t> segment(report.size());
+  std::vector<double> weight(report.size());
+  // ngspice's points start at its first step: before it, at t = 0, everything is at rest.
+  const bool from_rest = t.front() > 0.0;
+  for (std::size_t k = 0; k < report.size(); ++k) {
+    if (from_rest && report[k] < t.front()) {
+      segment[k] = 0;  // between the rest at t = 0 and the first point
+      weight[k] = report[k] / t.front();
+      continue;
+    }
+    const auto above = std::upper_bound(t.begin(), t.end(), report[k]);
+    const std::size_t j = std::clamp<std::size_t>(std::size_t(above - t.begin()), 1, t.size() - 1);
+    segment[k] = j;
+    const double span = t[j] - t[j - 1];
+    weight[k] = span > 0.0 ? std::clamp((report[k] - t[j - 1]) / span, 0.0, 1.0) : 1.0;
+  }
+  std::map<std::string, std::vector<double>> out;
+  for (const auto& [name, values] : raw) {
+    if (values.size() != t.size())
+      throw BackendError(backend, "ngspice returned " + std::to_string(values.size()) +
+                                      " points of " + name + " for " + std::to_string(t.size()) +
+                                      " time points");
+    std::vector<double>& v = out[name];
+    v.resize(report.size());
+    for (std::size_t k = 0; k < report.size(); ++k) {
+      const std::size_t j = segment[k];
+      v[k] =
+          j == 0 ? weight[k] * values[0] : values[j - 1] + weight[k] * (values[j] - values[j - 1]);
+    }
+  }
+  out["time"] = report;
+  return out;
+}
+
+}  // namespace
+
 TransientSolution transient_solution(const Network& network, const Deck& deck,
-                                     const std::map<std::string, std::vector<double>>& vectors,
+                                     const std::map<std::string, std::vector<double>>& raw,
                                      const TransientOptions& options, const std::string& backend) {
   TransientSolution solution;
   solution.time = transient_times(options);
-  const std::size_t samples = solution.time.size();
-  // With `interp` ngspice reports from the first step on, without t = 0, where everything is
-  // at rest (0 V): that row is ours.
-  const auto time_vector = vectors.find("time");
-  const std::size_t first =
-      time_vector != vectors.end() && time_vector->second.size() + 1 == samples ? 1 : 0;
-  auto lookup = [&](const std::string& name) -> const std::vector<double>& {
-    auto found = vectors.find(name);
-    if (found == vectors.end()) throw BackendError(backend, "ngspice returned no vector " + name);
-    if (found->second.size() + first != samples)
-      throw BackendError(backend, "ngspice returned " + std::to_string(found->second.size()) +
-                                      " points of " + name + " for " + std::to_string(samples) +
-                                      " report times");
-    for (double v : found->second)
+  for (const auto& [name, values] : raw)
+    for (double v : values)
       if (!std::isfinite(v)) throw BackendError(backend, "ngspice returned a non-finite " + name);
-    return found->second;
-  };
-  const std::vector<double>& time = lookup("time");
-  for (std::size_t k = first; k < samples; ++k)
-    if (std::abs(time[k - first] - solution.time[k]) > 1e-9 * options.step)
-      throw BackendError(backend, "ngspice's point " + std::to_string(k - first) + " is at t = " +
-                                      spice_number(time[k - first]) + " s, not at a report time");
-  solution.node_voltages.assign(samples, std::vector<double>(network.node_count(), 0.0));
+  if (!options.gaps.empty())
+    solution.discharges = gap_discharges(network, deck, raw, options.gaps, backend);
+  const auto vectors = at_report_times(raw, solution.time, backend);
+  solution.node_voltages.assign(solution.time.size(),
+                                std::vector<double>(network.node_count(), 0.0));
   for (NodeId node = 1; node < network.node_count(); ++node) {
-    const std::vector<double>& v = lookup("v(" + deck.names.nodes[node] + ")");
-    for (std::size_t k = first; k < samples; ++k) solution.node_voltages[k][node] = v[k - first];
+    const std::string name = "v(" + deck.names.nodes[node] + ")";
+    const auto found = vectors.find(name);
+    if (found == vectors.end()) throw BackendError(backend, "ngspice returned no vector " + name);
+    for (std::size_t k = 0; k < found->second.size(); ++k)
+      solution.node_voltages[k][node] = found->second[k];
   }
   solution.floating = deck.floating.floating;
-  if (!options.gaps.empty())
-    solution.discharges = sampled_discharges(network, solution, options.gaps);
   return solution;
 }
 

@@ -26,19 +26,24 @@ struct Deck {
 };
 Deck make_deck(const Network& network, Analysis analysis);
 // A transient's deck: parts floating even through capacitors tied (as the native transient
-// does), output interpolated onto the report times, tolerances as asked. Throws
+// does), tolerances as asked. Throws
 // std::invalid_argument unless every source is 0 at t = 0 (from rest, `uic`).
+// The tightest relative tolerance ngspice's Newton iteration meets across the breakdown
+// gaps' switchings (make_transient_deck).
+inline constexpr double kGapRelativeTolerance = 1e-6;
 Deck make_transient_deck(const Network& network, const TransientOptions& options);
 // The breakdown gaps as switch cards (in make_transient_deck), and the discharges read back
-// from the sampled voltages (in transient_solution).
+// from the arcs' currents on ngspice's own time points (in transient_solution).
 void add_breakdown_gaps(Deck& deck, const Network& network, const std::vector<BreakdownGap>& gaps);
-std::vector<Discharge> sampled_discharges(const Network& network, const TransientSolution& s,
-                                          const std::vector<BreakdownGap>& gaps);
+std::vector<Discharge> gap_discharges(const Network& network, const Deck& deck,
+                                      const std::map<std::string, std::vector<double>>& raw,
+                                      const std::vector<BreakdownGap>& gaps,
+                                      const std::string& backend);
 // "tran step stop 0 step/50 uic": from rest, ngspice stepping at most step/50.
 std::string transient_command(const TransientOptions& options);
-// The solution from a transient's vectors ("time", "v(node)", each with a value per report
-// time); throws BackendError (naming `backend`) when one is missing, of another length or
-// not finite, or when the times are not the report times.
+// The solution from a transient's vectors ("time", "v(node)", "i(source)" on ngspice's own
+// time points, interpolated linearly onto the report times); throws BackendError (naming `backend`)
+// when one is missing, of another length or not finite, or when the times are not the report times.
 TransientSolution transient_solution(const Network& network, const Deck& deck,
                                      const std::map<std::string, std::vector<double>>& vectors,
                                      const TransientOptions& options, const std::string& backend);

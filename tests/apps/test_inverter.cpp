@@ -8,8 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -174,4 +176,65 @@ TEST(InverterScene, DischargesAndBearingVoltageRatioFollowTheFilmsAndTheDivider)
 // voltage stays below the films' critical voltage and nothing discharges.
 TEST(InverterScene, MixedFilmsShortTheBearingAtLightLoadAndLowSpeed) {
   check_inverter_run("inverter_light", "--set shaft.speed=209.44 --set load.Fr=-600", false);
+}
+
+// The drive's transient in ngspice (`--electrical ngspice`: the films' gaps as switches with
+// hysteresis) against the native IDA with root finding, on the scene reduced to two windows
+// of two periods: the same discharges (ball, race) at the same times within one report step,
+// at the same voltages, with the same charges, and both transients' divider the closed form.
+TEST(InverterScene, NgspiceAndNativeDriveTransientsAgreeOnTheDischarges) {
+  const std::string reduced =
+      "run --quiet " + kInverter +
+      " --set rings.particles=3000 --set time.dt=2e-8 --set time.duration=1.7e-3"
+      " --set drive.periods=2 ";
+  std::map<std::string, bearingsim::output::H5File> runs;
+  std::vector<fs::path> folders;
+  for (const std::string backend : {"native", "ngspice"}) {
+    const fs::path out = fresh_dir("inverter_" + backend);
+    const CliResult r = cli(reduced + "--electrical " + backend + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(out / "summary.json");
+    EXPECT_EQ(json::parse(in)["discharges"]["errors"], 0) << backend;
+    runs.emplace(backend, bearingsim::output::H5File::open_read_only(out / "results.h5"));
+    folders.push_back(out);
+  }
+  const auto& native = runs.at("native");
+  const auto& spice = runs.at("ngspice");
+  auto both = [&](const std::string& name) {
+    return std::pair{native.read_double_dataset(name).values,
+                     spice.read_double_dataset(name).values};
+  };
+  const auto [bvr_n, bvr_s] = both("/observables/drive/bvr_measured");
+  const auto [closed, closed_s] = both("/observables/drive/bvr_closed_form");
+  ASSERT_EQ(closed.size(), 2u);
+  for (std::size_t w = 0; w < closed.size(); ++w) {
+    EXPECT_NEAR(closed_s[w], closed[w], 1e-9 * closed[w]);  // C_b of the same network
+    EXPECT_NEAR(bvr_n[w] / closed[w], 1.0, 1e-5);
+    EXPECT_NEAR(bvr_s[w] / closed[w], 1.0, 1e-5);
+  }
+  const std::string d = "/observables/discharges/";
+  const auto [time_n, time_s] = both(d + "time");
+  const auto [volt_n, volt_s] = both(d + "voltage");
+  const auto [charge_n, charge_s] = both(d + "charge");
+  const auto ball_n = native.read_int64_dataset(d + "ball").values;
+  const auto ball_s = spice.read_int64_dataset(d + "ball").values;
+  const auto race_n = native.read_int64_dataset(d + "race").values;
+  const auto race_s = spice.read_int64_dataset(d + "race").values;
+  ASSERT_GT(time_n.size(), 10u);
+  ASSERT_EQ(time_s.size(), time_n.size());
+  const double step = 1e-4 / 200;  // a period over points_per_period
+  double worst_time = 0.0, worst_charge = 0.0;
+  for (std::size_t k = 0; k < time_n.size(); ++k) {
+    EXPECT_EQ(ball_s[k], ball_n[k]) << k;
+    EXPECT_EQ(race_s[k], race_n[k]) << k;
+    EXPECT_NEAR(time_s[k], time_n[k], step) << k;
+    EXPECT_NEAR(volt_s[k], volt_n[k], 0.01 * volt_n[k]) << k;
+    EXPECT_NEAR(charge_s[k], charge_n[k], 0.01 * charge_n[k]) << k;
+    worst_time = std::max(worst_time, std::abs(time_s[k] - time_n[k]));
+    worst_charge = std::max(worst_charge, std::abs(charge_s[k] / charge_n[k] - 1.0));
+  }
+  std::printf(
+      "drive in ngspice vs native: %zu discharges, times within %.3g s, charges within %.3g\n",
+      time_n.size(), worst_time, worst_charge);
+  for (const fs::path& f : folders) fs::remove_all(f);
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "electrics/backend.hpp"
 
@@ -118,8 +119,9 @@ namespace bearingsim::electrics {
 
 // The same circuit in ngspice, the gap as two voltage-controlled switches with hysteresis:
 // the discharges come at the same times, within one report step, and the film's voltage is
-// the same at every report time. (ngspice's charges, read from the sampled voltages, miss
-// what the film gains within the step: up to 2 % here, so they are not compared.)
+// the same at every report time. ngspice's own time points resolve each arc: its charge is
+// the native arc's within 1 %, its energy within 2 % (the trapezoid of v·i, which decays as
+// e^(−2t/τ) over a 100 ps arc, over-reads on ngspice's few points inside it: 1.3 % here).
 TEST(Breakdown, NgspiceSwitchesAgreeWithTheNativeArcOnTheEventTimes) {
   const RampedContact contact;
   const double stop = 20e-6, step = 1e-8;
@@ -130,11 +132,20 @@ TEST(Breakdown, NgspiceSwitchesAgreeWithTheNativeArcOnTheEventTimes) {
   for (const char* backend : {"ngspice", "ngspice-batch"}) {
     const TransientSolution spice = make_backend(backend)->solve_transient(net, options);
     ASSERT_EQ(spice.discharges.size(), native.discharges.size()) << backend;
+    double worst_start = 0.0, worst_charge = 0.0, worst_energy = 0.0;
     for (std::size_t k = 0; k < native.discharges.size(); ++k) {
-      EXPECT_LE(spice.discharges[k].start, native.discharges[k].start + 1e-12) << backend << k;
-      EXPECT_GE(spice.discharges[k].end, native.discharges[k].start - 1e-12) << backend << k;
-      EXPECT_LE(spice.discharges[k].end - spice.discharges[k].start, step * (1.0 + 1e-9));
+      const Discharge &n = native.discharges[k], &p = spice.discharges[k];
+      EXPECT_NEAR(p.start, n.start, step) << backend << k;
+      EXPECT_LE(p.end - p.start, step) << backend << k;
+      EXPECT_NEAR(p.voltage, n.voltage, 0.01 * n.voltage) << backend << k;
+      worst_start = std::max(worst_start, std::abs(p.start - n.start));
+      worst_charge = std::max(worst_charge, std::abs(p.charge / n.charge - 1.0));
+      worst_energy = std::max(worst_energy, std::abs(p.energy / n.energy - 1.0));
     }
+    EXPECT_LT(worst_charge, 0.01) << backend;
+    EXPECT_LT(worst_energy, 0.02) << backend;
+    std::printf("%s: %zu discharges, start within %.3g s, charge within %.3g, energy within %.3g\n",
+                backend, native.discharges.size(), worst_start, worst_charge, worst_energy);
     // (A report time inside a sub-nanosecond arc reads the film half emptied: each solver
     // has its own instant there, so those few are left out.)
     double worst = 0.0;
@@ -146,6 +157,29 @@ TEST(Breakdown, NgspiceSwitchesAgreeWithTheNativeArcOnTheEventTimes) {
     }
     EXPECT_LT(worst, 1e-3 * contact.threshold) << backend;
   }
+}
+
+}  // namespace bearingsim::electrics
+
+namespace bearingsim::electrics {
+
+// ngspice in-process keeps one simulator: a transient without gaps (interpolated onto the
+// report times) before one with gaps must leave the second's discharges as they are alone.
+TEST(Breakdown, NgspiceInProcessForgetsTheTransientBefore) {
+  const RampedContact contact;
+  const double stop = 20e-6, step = 1e-8;
+  TransientOptions options{.stop_time = stop, .step = step};
+  options.gaps = {contact.gap()};
+  const Network net = contact.network(stop);
+  auto spice = make_backend("ngspice");
+  const TransientSolution alone = spice->solve_transient(net, options);
+  TransientOptions linear = options;
+  linear.gaps.clear();
+  spice->solve_transient(net, linear);
+  const TransientSolution after = spice->solve_transient(net, options);
+  ASSERT_EQ(after.discharges.size(), alone.discharges.size());
+  for (std::size_t k = 0; k < alone.discharges.size(); ++k)
+    EXPECT_EQ(after.discharges[k].start, alone.discharges[k].start) << k;
 }
 
 }  // namespace bearingsim::electrics
