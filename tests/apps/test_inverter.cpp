@@ -122,7 +122,9 @@ void check_inverter_run(const std::string& name, const std::string& extra, bool 
     EXPECT_NEAR(bvr[w], closed, 1e-12 * closed);
     // The films' RC (ρ·ε ≈ 0.2 s) against the report step and the period: the transient's
     // divider departs from the capacitive one by ~1e-6.
-    if (capacitive) EXPECT_NEAR(measured[w] / closed, 1.0, 1e-5);
+    if (capacitive) {
+      EXPECT_NEAR(measured[w] / closed, 1.0, 1e-5);
+    }
     for (std::size_t i = 0; i < contacts; ++i) {
       const std::size_t k = w * contacts + i;
       if (!std::isfinite(threshold[k])) continue;
@@ -143,7 +145,9 @@ void check_inverter_run(const std::string& name, const std::string& extra, bool 
   const double reached = s["bearing_voltage_max_V"].get<double>();
   const double critical = s["critical_voltage_V"]["min"].get<double>();
   EXPECT_EQ(!voltage.empty(), capacitive) << "bearing voltage " << reached << " V";
-  if (voltage.empty()) EXPECT_LT(reached, critical);
+  if (voltage.empty()) {
+    EXPECT_LT(reached, critical);
+  }
   double total = 0.0;
   for (std::size_t d = 0; d < voltage.size(); ++d) {
     const std::size_t w =
@@ -158,7 +162,9 @@ void check_inverter_run(const std::string& name, const std::string& extra, bool 
   const double simulated = 6 * 5 * 1e-4;  // windows × periods × 1/f_s
   EXPECT_NEAR(s["simulated_s"].get<double>(), simulated, 1e-15);
   EXPECT_NEAR(s["rate_per_s"].get<double>(), double(voltage.size()) / simulated, 1e-9);
-  if (total > 0.0) EXPECT_NEAR(s["energy_J"]["total"].get<double>(), total, 1e-12 * total);
+  if (total > 0.0) {
+    EXPECT_NEAR(s["energy_J"]["total"].get<double>(), total, 1e-12 * total);
+  }
   std::printf(
       "inverter scene %s: %zu discharges in %g s (%.4g /s), thresholds %.3g-%.3g V, BVR %.5g\n",
       name.c_str(), voltage.size(), simulated, s["rate_per_s"].get<double>(),

@@ -44,7 +44,7 @@ def check(name, ok, detail=""):
     return ok
 
 
-def run(cmd, timeout=120):
+def run(cmd, timeout=600):  # a guard against hangs, not a timing: a loaded machine is slow
     t0 = time.monotonic()
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     return p.returncode, p.stdout, p.stderr, time.monotonic() - t0
