@@ -30,11 +30,15 @@ add_executable(bearingsim main.cpp)
 target_link_libraries(bearingsim PRIVATE bearingsim::app CLI11::CLI11)
 
 # The version, git commit, build type and compiler (`bearingsim --version`, provenance in
-# every results folder), refreshed at every build.
+# every results folder), refreshed at every build. Outside a git work tree (a tarball) the
+# commit is the one `git archive` wrote into cmake/git-commit.txt, or BEARINGSIM_GIT_COMMIT.
+set(BEARINGSIM_GIT_COMMIT "" CACHE STRING
+    "The git commit --version names when the sources are not a git work tree (empty: found)")
 set(version_source ${CMAKE_CURRENT_BINARY_DIR}/generated/version_info.cpp)
 add_custom_target(bearingsim_version
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${version_source}
           -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -DGIT_COMMIT=${BEARINGSIM_GIT_COMMIT}
           "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
           -P ${PROJECT_SOURCE_DIR}/cmake/WriteVersion.cmake
   BYPRODUCTS ${version_source} COMMENT "Version and git commit")

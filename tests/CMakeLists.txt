@@ -74,6 +74,19 @@ set_tests_properties(output.results_h5_is_h5md_1_1 PROPERTIES TIMEOUT 300
                      ENVIRONMENT "BEARINGSIM_CACHE=${CMAKE_BINARY_DIR}/packing-cache"
                      ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:passive")
 
+# Provenance in every folder and a copied folder re-run from its own scene.toml without data/
+# (docs/output.md, "Provenance"); results.xdmf read back against results.h5 ("ParaView").
+add_test(NAME output.folder_carries_provenance_and_reruns_from_its_scene
+         COMMAND ${BEARINGSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/output/test_provenance.py
+                 $<TARGET_FILE:bearingsim> ${PROJECT_SOURCE_DIR})
+add_test(NAME output.results_xdmf_reads_back_against_results_h5
+         COMMAND ${BEARINGSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/output/test_xdmf.py
+                 $<TARGET_FILE:bearingsim> ${PROJECT_SOURCE_DIR}/data/scenes)
+set_tests_properties(output.folder_carries_provenance_and_reruns_from_its_scene
+                     output.results_xdmf_reads_back_against_results_h5 PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "BEARINGSIM_CACHE=${CMAKE_BINARY_DIR}/packing-cache"
+                     ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:passive")
+
 # The install: `cmake --install` into a scratch prefix, the installed CLI run from elsewhere,
 # and a consumer project configured with find_package(bearingsim CONFIG REQUIRED).
 add_test(NAME install.prefix_runs_and_exports_the_cmake_package

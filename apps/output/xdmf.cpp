@@ -56,7 +56,12 @@ void write_particles_xdmf(const std::filesystem::path& path, const std::string& 
          << p.vertex_dataset << "</DataItem>\n"
          << "          </Topology>\n"
          << "          <Geometry GeometryType=\"XY\">\n";
-      slab(os, h5_name, p.position_dataset, frames, k, p.particles, 2, 0, 2, in);
+      if (p.static_geometry)
+        os << in << "<DataItem Dimensions=\"" << p.particles
+           << " 2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5_name << ":"
+           << p.position_dataset << "</DataItem>\n";
+      else
+        slab(os, h5_name, p.position_dataset, frames, k, p.particles, 2, 0, 2, in);
       os << "          </Geometry>\n"
          << "          <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
          << in << "<DataItem Dimensions=\"" << p.particles

@@ -21,7 +21,8 @@ struct XdmfScalar {
 struct XdmfPart {
   std::string name;
   std::size_t particles = 0;
-  std::string position_dataset;  // (frames, N, 2) world positions [m]
+  std::string position_dataset;  // (frames, N, 2) world positions [m]; (N, 2) when static
+  bool static_geometry = false;  // the same positions in every frame (rigid rings)
   std::string radius_dataset;    // (N) [m], constant
   std::string vertex_dataset;    // (N) int64 0..N−1: the point cloud's connectivity
   std::vector<XdmfScalar> fields;

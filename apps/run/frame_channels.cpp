@@ -54,21 +54,56 @@ std::string part_group(int part) {
 
 // --- rolling elements ------------------------------------------------------------------
 
-RollingElementsChannel::RollingElementsChannel(Recorder& recorder, int balls)
-    : position_(recorder.frame_series("/particles/balls/position", {std::size_t(balls), 2})),
-      angle_(recorder.frame_series("/particles/balls/angle", {std::size_t(balls)})),
-      spin_(recorder.frame_series("/particles/balls/spin", {std::size_t(balls)})),
-      cage_angle_(recorder.frame_series("/particles/cage/angle", {std::size_t(balls)})),
+output::XdmfPart point_part(output::H5File& file, const std::string& group, std::size_t particles,
+                            std::optional<double> radius, bool static_geometry) {
+  std::vector<std::int64_t> index(particles);
+  for (std::size_t i = 0; i < particles; ++i) index[i] = std::int64_t(i);
+  file.write_dataset(group + "/vertex_index", std::span<const std::int64_t>(index), {particles});
+  if (radius) {
+    file.write_dataset(group + "/radius", std::vector<double>(particles, *radius), {particles});
+    set_unit(file, group + "/radius", "m");
+  }
+  output::XdmfPart part;
+  part.name = group.substr(std::string("/particles/").size());
+  part.particles = particles;
+  part.position_dataset = group + (static_geometry ? "/position" : "/position/value");
+  part.static_geometry = static_geometry;
+  part.radius_dataset = group + "/radius";
+  part.vertex_dataset = group + "/vertex_index";
+  return part;
+}
+
+RollingElementsChannel::RollingElementsChannel(Recorder& recorder,
+                                               const mechanics::BearingGeometry& geometry)
+    : position_(
+          recorder.frame_series("/particles/balls/position", {std::size_t(geometry.balls), 2})),
+      angle_(recorder.frame_series("/particles/balls/angle", {std::size_t(geometry.balls)})),
+      spin_(recorder.frame_series("/particles/balls/spin", {std::size_t(geometry.balls)})),
+      cage_angle_(recorder.frame_series("/particles/cage/angle", {std::size_t(geometry.balls)})),
+      cage_position_(
+          recorder.frame_series("/particles/cage/position", {std::size_t(geometry.balls), 2})),
       cage_speed_(recorder.frame_series("/observables/cage_speed", {})),
-      xy_(2 * std::size_t(balls)) {
+      pitch_radius_(geometry.pitch_radius()),
+      xy_(2 * std::size_t(geometry.balls)) {
   output::H5File& file = recorder.file();
+  const auto Z = std::size_t(geometry.balls);
   set_unit(file, "/particles/balls/position", "m");
   set_unit(file, "/particles/balls/angle", "rad");
   set_unit(file, "/particles/balls/spin", "rad s-1");
   set_unit(file, "/particles/cage/angle", "rad");
+  set_unit(file, "/particles/cage/position", "m");
+  file.set_attribute("/particles/cage/position", "meaning",
+                     "the cage elements' centres on the pitch circle (from angle) [m]");
   set_unit(file, "/observables/cage_speed", "rad s-1");
   write_h5md_box(file, "/particles/balls");
   write_h5md_box(file, "/particles/cage");
+  output::XdmfPart balls = point_part(file, "/particles/balls", Z, geometry.ball_radius);
+  balls.fields = {{"angle", "/particles/balls/angle/value"},
+                  {"spin", "/particles/balls/spin/value"}};
+  recorder.add_xdmf_part(std::move(balls));
+  output::XdmfPart cage = point_part(file, "/particles/cage", Z, geometry.cage_radius);
+  cage.fields = {{"angle", "/particles/cage/angle/value"}};
+  recorder.add_xdmf_part(std::move(cage));
 }
 
 void RollingElementsChannel::append(long long step, double t, mechanics::BearingModel& model) {
@@ -79,7 +114,13 @@ void RollingElementsChannel::append(long long step, double t, mechanics::Bearing
   position_.append(step, t, xy_.data());
   angle_.append(step, t, model.ball_angle().data());
   spin_.append(step, t, model.ball_spin().data());
-  cage_angle_.append(step, t, model.cage_angle().data());
+  const auto cage = model.cage_angle();
+  cage_angle_.append(step, t, cage.data());
+  for (std::size_t c = 0; c < cage.size(); ++c) {
+    xy_[2 * c] = pitch_radius_ * std::cos(cage[c]);
+    xy_[2 * c + 1] = pitch_radius_ * std::sin(cage[c]);
+  }
+  cage_position_.append(step, t, xy_.data());
   const double w = model.mean_cage_speed();
   cage_speed_.append(step, t, &w);
 }
@@ -102,15 +143,26 @@ void BallLoadChannel::append(long long step, double t, mechanics::BearingModel& 
   inner_.append(step, t, loads.inner_Q.data());
 }
 
-ShaftChannel::ShaftChannel(Recorder& recorder)
+ShaftChannel::ShaftChannel(Recorder& recorder, const mechanics::BearingGeometry& geometry)
     : shaft_(recorder.frame_series("/observables/shaft", {6})),
-      energy_(recorder.frame_series("/observables/energy", {2})) {
-  recorder.file().set_attribute("/observables/shaft", "columns",
-                                "x [m], y [m], angle [rad], speed [rad/s], friction torque [N m], "
-                                "deflection along the load [m]");
-  recorder.file().set_attribute("/observables/energy", "columns", "kinetic [J], elastic [J]");
-  set_column_units(recorder.file(), "/observables/shaft", {"m", "m", "rad", "rad s-1", "N m", "m"});
-  set_unit(recorder.file(), "/observables/energy", "J");
+      energy_(recorder.frame_series("/observables/energy", {2})),
+      position_(recorder.frame_series("/particles/shaft/position", {1, 2})),
+      angle_(recorder.frame_series("/particles/shaft/angle", {1})) {
+  output::H5File& file = recorder.file();
+  file.set_attribute("/observables/shaft", "columns",
+                     "x [m], y [m], angle [rad], speed [rad/s], friction torque [N m], "
+                     "deflection along the load [m]");
+  file.set_attribute("/observables/energy", "columns", "kinetic [J], elastic [J]");
+  set_column_units(file, "/observables/shaft", {"m", "m", "rad", "rad s-1", "N m", "m"});
+  set_unit(file, "/observables/energy", "J");
+  // The shaft as one particle of the bore's radius (for ParaView's glyphs).
+  set_unit(file, "/particles/shaft/position", "m");
+  set_unit(file, "/particles/shaft/angle", "rad");
+  write_h5md_box(file, "/particles/shaft");
+  output::XdmfPart shaft = point_part(file, "/particles/shaft", 1,
+                                      geometry.inner_race_radius - geometry.inner_ring_thickness);
+  shaft.fields = {{"angle", "/particles/shaft/angle/value"}};
+  recorder.add_xdmf_part(std::move(shaft));
 }
 
 void ShaftChannel::append(long long step, double t, mechanics::BearingModel& model) {
@@ -121,6 +173,8 @@ void ShaftChannel::append(long long step, double t, mechanics::BearingModel& mod
                            model.shaft_friction_torque(),
                            model.shaft_deflection()};
   shaft_.append(step, t, shaft);
+  position_.append(step, t, shaft);
+  angle_.append(step, t, shaft + 2);
   const auto e = model.energy();
   const double energies[2] = {e.kinetic, e.potential};
   energy_.append(step, t, energies);
@@ -160,12 +214,6 @@ PartFieldsChannel::PartFieldsChannel(Recorder& recorder, mechanics::BearingModel
   const std::size_t n = fields.part_size(part);
   const std::string group = part_group(part);
   output::H5File& file = recorder.file();
-  {
-    // The XDMF point cloud's connectivity (one vertex per particle).
-    std::vector<std::int64_t> index(n);
-    for (std::size_t i = 0; i < n; ++i) index[i] = std::int64_t(i);
-    file.write_dataset(group + "/vertex_index", std::span<const std::int64_t>(index), {n});
-  }
   const output::SeriesOptions one_frame{1, 0};
   position_ =
       file.create_time_series(group + "/current_position", {n, 2}, DType::float64, one_frame);
@@ -177,12 +225,9 @@ PartFieldsChannel::PartFieldsChannel(Recorder& recorder, mechanics::BearingModel
                          : "from the as-built place, world frame [m]");
   set_unit(file, group + "/current_position", "m");
   set_unit(file, group + "/displacement", "m");
-  output::XdmfPart xdmf;
-  xdmf.name = group.substr(std::string("/particles/").size());
-  xdmf.particles = n;
+  // Its radius dataset is the packing's (write_particles).
+  output::XdmfPart xdmf = point_part(file, group, n, std::nullopt);
   xdmf.position_dataset = group + "/current_position/value";
-  xdmf.radius_dataset = group + "/radius";
-  xdmf.vertex_dataset = group + "/vertex_index";
   xdmf.fields = {{"displacement_x", group + "/displacement/value", 2, 0},
                  {"displacement_y", group + "/displacement/value", 2, 1}};
   if (fields.has_stress()) {

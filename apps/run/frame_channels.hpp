@@ -18,14 +18,24 @@ void write_particles(output::H5File& file, const std::string& group,
 // H5MD's box of a particle group: dimension 2, boundary ["none", "none"].
 void write_h5md_box(output::H5File& file, const std::string& particle_group);
 
+// An XDMF part (ParaView, docs/output.md "ParaView") of `particles` points under `group`:
+// writes GROUP/vertex_index (the point cloud's connectivity) and, when `radius` is given,
+// GROUP/radius (the same radius for every point). Positions: GROUP/position/value per frame,
+// or GROUP/position when `static_geometry`.
+output::XdmfPart point_part(output::H5File& file, const std::string& group, std::size_t particles,
+                            std::optional<double> radius, bool static_geometry = false);
+
 // /particles/balls/{position,angle,spin}, /particles/cage/angle, /observables/cage_speed.
+// Also the cage elements' positions on the pitch circle, the balls' and cage elements'
+// radii and vertex indices: the XDMF parts "balls" and "cage" (points for glyphs).
 class RollingElementsChannel final : public FrameChannel {
  public:
-  RollingElementsChannel(Recorder& recorder, int balls);
+  RollingElementsChannel(Recorder& recorder, const mechanics::BearingGeometry& geometry);
   void append(long long step, double t, mechanics::BearingModel& model) override;
 
  private:
-  output::TimeSeries position_, angle_, spin_, cage_angle_, cage_speed_;
+  output::TimeSeries position_, angle_, spin_, cage_angle_, cage_position_, cage_speed_;
+  double pitch_radius_;
   std::vector<double> xy_;
 };
 
@@ -39,14 +49,15 @@ class BallLoadChannel final : public FrameChannel {
   output::TimeSeries psi_, outer_, inner_;
 };
 
-// /observables/shaft (6 columns) and /observables/energy (kinetic, elastic).
+// /observables/shaft (6 columns) and /observables/energy (kinetic, elastic); the shaft as a
+// particle too (/particles/shaft: position, angle, the bore radius): the XDMF part "shaft".
 class ShaftChannel final : public FrameChannel {
  public:
-  explicit ShaftChannel(Recorder& recorder);
+  ShaftChannel(Recorder& recorder, const mechanics::BearingGeometry& geometry);
   void append(long long step, double t, mechanics::BearingModel& model) override;
 
  private:
-  output::TimeSeries shaft_, energy_;
+  output::TimeSeries shaft_, energy_, position_, angle_;
 };
 
 // /observables/micro_contacts: one row per ball–particle contact and frame.

@@ -40,20 +40,23 @@ void write_h5md_metadata(output::H5File& file) {
 }  // namespace
 
 Recorder::Recorder(const std::filesystem::path& path, const Scene& scene, const RunPlan& plan,
-                   mechanics::BearingModel& model, double frame_interval_s)
+                   mechanics::BearingModel& model, double frame_interval_s,
+                   const Provenance& provenance)
     : path_(path),
       file_(output::H5File::create(path)),
       frame_options_{std::size_t(plan.output.flush_frames), 0},
       sample_options_{std::size_t(std::max(64, plan.output.flush_frames)), 0},
       frame_interval_s_(frame_interval_s) {
-  write_static_layout(scene, plan, model);
+  write_static_layout(scene, plan, model, provenance);
   add_standard_channels(plan, model);
 }
 
 void Recorder::write_static_layout(const Scene& scene, const RunPlan& plan,
-                                   const mechanics::BearingModel& model) {
+                                   const mechanics::BearingModel& model,
+                                   const Provenance& provenance) {
   file_.set_attribute("/", "status", "running");
   file_.set_attribute("/", "program", "bearingsim");
+  write_provenance_attributes(file_, provenance);
   file_.set_attribute("/", "scene", scene.effective_toml());
   file_.set_attribute("/", "scene_origin", scene.origin());
   file_.set_attribute("/", "dt_s", plan.dt);
@@ -65,6 +68,10 @@ void Recorder::write_static_layout(const Scene& scene, const RunPlan& plan,
         race == mechanics::outer_race ? "/particles/outer_ring" : "/particles/inner_ring";
     write_particles(file_, group, model.ring_packing(race));
     write_h5md_box(file_, group);
+    // Rigid rings: their as-built particles in every frame of the XDMF; the inner ring's in
+    // the shaft's frame (its rotation shows in the shaft's and the balls' points).
+    if (!moving_rings)
+      add_xdmf_part(point_part(file_, group, model.ring_packing(race).size(), std::nullopt, true));
     file_.set_attribute(
         group, "frame",
         race == mechanics::outer_race
@@ -88,9 +95,9 @@ void Recorder::add_standard_channels(const RunPlan& plan, mechanics::BearingMode
          {mechanics::part_outer_ring, mechanics::part_inner_ring, mechanics::part_housing})
       if (model.particle_fields()->part_size(part) > 0)
         add_frame_channel(std::make_unique<PartFieldsChannel>(*this, model, part));
-  add_frame_channel(std::make_unique<RollingElementsChannel>(*this, model.balls()));
+  add_frame_channel(std::make_unique<RollingElementsChannel>(*this, plan.bearing.geometry));
   add_frame_channel(std::make_unique<BallLoadChannel>(*this, model.balls()));
-  add_frame_channel(std::make_unique<ShaftChannel>(*this));
+  add_frame_channel(std::make_unique<ShaftChannel>(*this, plan.bearing.geometry));
   if (plan.electrical.enabled) {
     add_sample_channel(std::make_unique<ResistanceChannel>(*this, plan, model.balls()));
     if (plan.electrical.lubricated)

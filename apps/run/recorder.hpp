@@ -16,6 +16,7 @@
 #include "mechanics/bearing/bearing_model.hpp"
 #include "output/h5file.hpp"
 #include "output/xdmf.hpp"
+#include "run/provenance.hpp"
 #include "scene/scene.hpp"
 
 namespace bearingsim::app {
@@ -41,9 +42,9 @@ class Recorder {
  public:
   // Creates `path` (truncating it) with the run's static layout: root attributes, the rings'
   // as-built particles, and the standard channels the plan asks for. frame_interval_s is the
-  // schedule's (for the summary).
+  // schedule's (for the summary). `scene` is the resolved scene (with_catalogue_values).
   Recorder(const std::filesystem::path& path, const Scene& scene, const RunPlan& plan,
-           mechanics::BearingModel& model, double frame_interval_s);
+           mechanics::BearingModel& model, double frame_interval_s, const Provenance& provenance);
 
   output::H5File& file() { return file_; }
   // A series with the plan's chunking for frames (output.flush_frames) or for samples.
@@ -66,7 +67,7 @@ class Recorder {
 
  private:
   void write_static_layout(const Scene& scene, const RunPlan& plan,
-                           const mechanics::BearingModel& model);
+                           const mechanics::BearingModel& model, const Provenance& provenance);
   void add_standard_channels(const RunPlan& plan, mechanics::BearingModel& model);
 
   std::filesystem::path path_;

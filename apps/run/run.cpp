@@ -16,8 +16,10 @@
 #include "run/build.hpp"
 #include "run/electrical_sampler.hpp"
 #include "run/progress.hpp"
+#include "run/provenance.hpp"
 #include "run/recorder.hpp"
 #include "run/schedule.hpp"
+#include "scene/catalogue.hpp"
 #include "summary/sections.hpp"
 
 namespace bearingsim::app {
@@ -184,11 +186,16 @@ class RunLoop {
 
 // Nothing is written before the scene has been accepted; then the folder is this run's
 // (docs/output.md): locked, an earlier run cleared, the scene as it runs written.
-output::RunFolder claim_output_folder(const Scene& scene, const RunOptions& options) {
+// scene.toml is the resolved scene: every key with the value it ran with (defaults and the
+// catalogues' values included), so that the folder re-runs on its own (docs/output.md).
+output::RunFolder claim_output_folder(const Scene& resolved, const RunOptions& options,
+                                      const Provenance& provenance) {
   output::RunFolder folder = output::RunFolder::claim(options.out_dir, options.overwrite);
-  output::write_text_atomically(options.out_dir / "scene.toml",
-                                "# The scene as it ran (" + scene.origin() +
-                                    ", with every default)\n" + scene.effective_toml());
+  output::write_text_atomically(
+      options.out_dir / "scene.toml",
+      provenance_comment(provenance) + "# The scene as it ran (" + resolved.origin() +
+          "), every value resolved: defaults and catalogue values included\n" +
+          resolved.effective_toml());
   return folder;
 }
 
@@ -209,12 +216,14 @@ double peak_rss_mb() {
 
 RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   const auto wall_start = Clock::now();
-  RunPlan plan = plan_run(scene);
+  const Provenance provenance = provenance_now();
+  const Scene resolved = with_catalogue_values(scene);
+  RunPlan plan = plan_run(resolved);
   RunParts parts = build_run(plan, options.quiet);
-  const output::RunFolder folder = claim_output_folder(scene, options);
+  const output::RunFolder folder = claim_output_folder(resolved, options, provenance);
   RunSchedule schedule = RunSchedule::for_plan(plan);
-  Recorder recorder(options.out_dir / "results.h5", scene, plan, *parts.model,
-                    schedule.frame_interval_s());
+  Recorder recorder(options.out_dir / "results.h5", resolved, plan, *parts.model,
+                    schedule.frame_interval_s(), provenance);
   std::optional<ElectricalSampler> sampler;
   if (parts.circuit) sampler.emplace(*parts.circuit, plan, options);
   Summarisers summarisers = make_summarisers(plan, *parts.model, parts.circuit.get());
@@ -246,6 +255,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
       {"element_steps_per_s",
        result.loop_s > 0 ? double(element_count(*parts.model)) * steps / result.loop_s : 0.0}};
   summary["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
+  summary["provenance"] = provenance_json(provenance);
   summary["output"] = recorder.finish(result.status, result.error);
   output::write_json_atomically(options.out_dir / "summary.json", summary);
 

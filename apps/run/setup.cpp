@@ -1,8 +1,7 @@
 #include "run/setup.hpp"
 
-#include <toml++/toml.h>
-
 #include "mechanics/packing/race_defects.hpp"
+#include "scene/catalogue.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,56 +22,15 @@ std::string num(double v) {
   return os.str();
 }
 
-// A catalogue file: a flat TOML table whose keys must all be known.
-toml::table read_catalogue(const std::string& kind, const std::string& name, const std::string& key,
-                           const std::vector<std::string>& allowed) {
-  // A catalogue name names a file of data/KIND/, never a path out of it.
-  if (name.empty() || name.find('/') != std::string::npos || name.front() == '.')
-    throw SceneError(key + " = \"" + name + "\": not a catalogue name (no '/', no leading '.')");
-  // A file name has at most 255 bytes; longer, the file system refuses to look it up.
-  if (name.size() > 200)
-    throw SceneError(key + ": not a catalogue name (" + std::to_string(name.size()) +
-                     " characters; at most 200)");
-  const auto path = data_directory() / kind / (name + ".toml");
-  std::error_code lookup_error;
-  if (!std::filesystem::exists(path, lookup_error))
-    throw SceneError(key + " = \"" + name + "\": no such file " + path.string());
-  toml::table table;
-  try {
-    table = toml::parse_file(path.string());
-  } catch (const toml::parse_error& e) {
-    throw SceneError(path.string() + ": malformed TOML: " + std::string(e.description()));
-  }
-  for (const auto& [k, v] : table) {
-    const std::string field(k.str());
-    if (std::find(allowed.begin(), allowed.end(), field) == allowed.end())
-      throw SceneError(path.string() + ": unknown key '" + field + "'");
-  }
-  return table;
-}
-
-double catalogue_number(const toml::table& t, const std::string& field, const std::string& file) {
-  if (auto v = t[field].value<double>()) return *v;
-  throw SceneError(file + ": missing number '" + field + "'");
-}
-
+// The material a scene's materials.PART names, its values resolved into the scene (each
+// checked against its key's limits).
 mechanics::Material read_material(const Scene& scene, const std::string& key) {
-  const std::string name = scene.string(key);
-  const toml::table t =
-      read_catalogue("materials", name, key,
-                     {"description", "youngs_modulus", "poisson_ratio", "density", "conductivity"});
-  const std::string file = "data/materials/" + name + ".toml";
   mechanics::Material m;
-  m.name = name;
-  m.youngs_modulus = catalogue_number(t, "youngs_modulus", file);
-  m.poisson_ratio = catalogue_number(t, "poisson_ratio", file);
-  m.density = catalogue_number(t, "density", file);
-  m.conductivity = catalogue_number(t, "conductivity", file);
-  if (!(m.youngs_modulus > 0)) throw SceneError(file + ": youngs_modulus must be positive");
-  if (!(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5))
-    throw SceneError(file + ": poisson_ratio must be in [0, 0.5)");
-  if (!(m.density > 0)) throw SceneError(file + ": density must be positive");
-  if (!(m.conductivity >= 0)) throw SceneError(file + ": conductivity must be >= 0");
+  m.name = scene.string(key);
+  m.youngs_modulus = scene.number(key + "_youngs_modulus");
+  m.poisson_ratio = scene.number(key + "_poisson_ratio");
+  m.density = scene.number(key + "_density");
+  m.conductivity = scene.number(key + "_conductivity");
   return m;
 }
 
@@ -84,16 +42,6 @@ void require(bool ok, const std::string& key, const std::string& problem, double
 // keep it within int, so 2^32 + 9 balls are refused there, never become 9.
 int int_key(const Scene& scene, const std::string& key) {
   return int(scene.integer(key));
-}
-
-// A value from the scene, else from the catalogue file (checked against the key's limits
-// like a scene value, naming the file).
-double scene_or_catalogue(const Scene& scene, const std::string& key, const toml::table& cat,
-                          const std::string& field, const std::string& file) {
-  if (scene.is_set(key)) return scene.number(key);
-  const double v = catalogue_number(cat, field, file);
-  check_limits(key, v, file);
-  return v;
 }
 
 // drive.model = "inverter": the inverter, the motor's capacitances and the films' breakdown
@@ -157,15 +105,7 @@ void read_drive(const Scene& scene, ElectricalPlan& el) {
 // The lubricant (catalogue values, overridden key by key) and the film's settings.
 void read_lubrication(const Scene& scene, coupling::LubricationSettings& s) {
   const std::string name = scene.string("lubrication.lubricant");
-  const std::vector<std::string> fields = {"viscosity", "pressure_viscosity",
-                                           "relative_permittivity", "resistivity"};
-  std::vector<std::string> allowed = fields;
-  allowed.push_back("description");
-  const toml::table t = read_catalogue("lubricants", name, "lubrication.lubricant", allowed);
-  const std::string file = "data/lubricants/" + name + ".toml";
-  auto value = [&](const std::string& field) {
-    return scene_or_catalogue(scene, "lubrication." + field, t, field, file);
-  };
+  auto value = [&](const std::string& field) { return scene.number("lubrication." + field); };
   s.lubricant.name = name;
   s.lubricant.viscosity = value("viscosity");
   s.lubricant.pressure_viscosity = value("pressure_viscosity");
@@ -332,47 +272,19 @@ void check_geometry_proportions(const mechanics::BearingGeometry& g) {
 // --- bearing: catalogue values, overridden key by key, and the materials --------------
 void read_bearing(const Scene& scene, RunPlan& plan) {
   plan.bearing_name = scene.string("bearing.name");
-  const std::vector<std::string> allowed = {
-      "balls",
-      "ball_radius",
-      "cage_radius",
-      "inner_race_radius",
-      "outer_race_radius",
-      "inner_ring_thickness",
-      "outer_ring_thickness",
-      "depth",
-      "description",
-      "inner_groove_conformity",  // optional: 0.52 when absent
-      "outer_groove_conformity"};
-  const toml::table cat = read_catalogue("bearings", plan.bearing_name, "bearing.name", allowed);
-  const std::string cat_file = "data/bearings/" + plan.bearing_name + ".toml";
   mechanics::BearingGeometry& g = plan.bearing.geometry;
-  if (scene.is_set("bearing.balls")) {
-    g.balls = int_key(scene, "bearing.balls");
-  } else if (auto z = cat["balls"].value<int64_t>()) {
-    check_limits("bearing.balls", double(*z), cat_file);
-    g.balls = int(*z);
-  } else {
-    throw SceneError(cat_file + ": missing integer 'balls'");
-  }
-  auto geometry_number = [&](const std::string& field) {
-    return scene_or_catalogue(scene, "bearing." + field, cat, field, cat_file);
-  };
-  g.ball_radius = geometry_number("ball_radius");
-  g.cage_radius = geometry_number("cage_radius");
-  g.inner_race_radius = geometry_number("inner_race_radius");
-  g.outer_race_radius = geometry_number("outer_race_radius");
-  g.inner_ring_thickness = geometry_number("inner_ring_thickness");
-  g.outer_ring_thickness = geometry_number("outer_ring_thickness");
-  g.depth = geometry_number("depth");
+  g.balls = int_key(scene, "bearing.balls");
+  g.ball_radius = scene.number("bearing.ball_radius");
+  g.cage_radius = scene.number("bearing.cage_radius");
+  g.inner_race_radius = scene.number("bearing.inner_race_radius");
+  g.outer_race_radius = scene.number("bearing.outer_race_radius");
+  g.inner_ring_thickness = scene.number("bearing.inner_ring_thickness");
+  g.outer_ring_thickness = scene.number("bearing.outer_ring_thickness");
+  g.depth = scene.number("bearing.depth");
   g.clearance = scene.number("bearing.clearance");
   check_geometry_proportions(g);
-  for (auto [field, value] : {std::pair{"inner_groove_conformity", &g.inner_groove_conformity},
-                              std::pair{"outer_groove_conformity", &g.outer_groove_conformity}}) {
-    const std::string key = std::string("bearing.") + field;
-    if (scene.is_set(key) || cat.contains(field))
-      *value = scene_or_catalogue(scene, key, cat, field, cat_file);
-  }
+  g.inner_groove_conformity = scene.number("bearing.inner_groove_conformity");
+  g.outer_groove_conformity = scene.number("bearing.outer_groove_conformity");
   try {
     g.validate();
   } catch (const std::invalid_argument& e) {
@@ -622,7 +534,9 @@ void read_output(const Scene& scene, RunPlan& plan) {
 
 // Each section reads its keys (the key table has checked each value against its limits)
 // and checks what relates them to the rest of the scene.
-RunPlan plan_run(const Scene& scene) {
+RunPlan plan_run(const Scene& given) {
+  // The catalogues' values first: from here on every value is the scene's.
+  const Scene scene = with_catalogue_values(given);
   RunPlan plan;
   plan.name = scene.string("scene.name");
   plan.description = scene.string("scene.description");

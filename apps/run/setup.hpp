@@ -88,7 +88,8 @@ struct RunPlan {
   std::vector<DefectPlan> defects;
 };
 
-// Reads catalogue files (bearings, materials) from data_directory(); throws SceneError.
+// Reads the catalogue files (bearings, materials, lubricants) the scene leaves values to
+// (with_catalogue_values); throws SceneError.
 RunPlan plan_run(const Scene& scene);
 
 // The packings of a plan, from the cache or generated (then cached).

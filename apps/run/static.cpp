@@ -10,6 +10,7 @@
 #include "output/json_file.hpp"
 #include "run/ball_table.hpp"
 #include "run/physical_summary.hpp"
+#include "run/provenance.hpp"
 #include "run/setup.hpp"
 
 namespace bearingsim::app {
@@ -18,6 +19,7 @@ using nlohmann::json;
 
 json run_static(const Scene& scene, const StaticOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
+  const Provenance provenance = provenance_now();
   RunPlan plan = plan_run(scene);
   if (plan.elastic)
     throw SceneError(
@@ -79,6 +81,7 @@ json run_static(const Scene& scene, const StaticOptions& options) {
       {"solve_s", eq.seconds},
       {"wall_s",
        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count()}};
+  summary["provenance"] = provenance_json(provenance);
   std::filesystem::create_directories(options.out_dir);
   output::write_json_atomically(options.out_dir / "summary.json", summary);
   return summary;

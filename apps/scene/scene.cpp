@@ -129,9 +129,96 @@ std::vector<KeySpec> make_keys() {
        "Angular position ψ of ball 0, measured from the load direction."},
 
       {"materials.ball", K::string, "\"steel_52100\"", "-",
-       "Ball material, data/materials/NAME.toml."},
-      {"materials.rings", K::string, "\"steel_52100\"", "-", "Ring (and housing) material."},
-      {"materials.cage", K::string, "\"polyamide\"", "-", "Cage material (insulating)."},
+       "Ball material, data/materials/NAME.toml; the materials.ball_* keys below override its "
+       "values."},
+      {"materials.rings", K::string, "\"steel_52100\"", "-",
+       "Ring (and housing) material; materials.rings_* override its values."},
+      {"materials.cage", K::string, "\"polyamide\"", "-",
+       "Cage material (insulating); materials.cage_* override its values."},
+      {"materials.ball_youngs_modulus",
+       K::number,
+       "catalogue",
+       "Pa",
+       "Young's modulus of the balls (materials.ball's file unless set).",
+       {},
+       above(0)},
+      {"materials.ball_poisson_ratio",
+       K::number,
+       "catalogue",
+       "-",
+       "Poisson's ratio of the balls.",
+       {},
+       in_closed_open(0, 0.5)},
+      {"materials.ball_density",
+       K::number,
+       "catalogue",
+       "kg/m^3",
+       "Density of the balls.",
+       {},
+       above(0)},
+      {"materials.ball_conductivity",
+       K::number,
+       "catalogue",
+       "S/m",
+       "Electrical conductivity of the balls.",
+       {},
+       at_least(0)},
+      {"materials.rings_youngs_modulus",
+       K::number,
+       "catalogue",
+       "Pa",
+       "Young's modulus of the rings and housing (materials.rings's file unless set).",
+       {},
+       above(0)},
+      {"materials.rings_poisson_ratio",
+       K::number,
+       "catalogue",
+       "-",
+       "Poisson's ratio of the rings and housing.",
+       {},
+       in_closed_open(0, 0.5)},
+      {"materials.rings_density",
+       K::number,
+       "catalogue",
+       "kg/m^3",
+       "Density of the rings and housing.",
+       {},
+       above(0)},
+      {"materials.rings_conductivity",
+       K::number,
+       "catalogue",
+       "S/m",
+       "Electrical conductivity of the rings and housing.",
+       {},
+       at_least(0)},
+      {"materials.cage_youngs_modulus",
+       K::number,
+       "catalogue",
+       "Pa",
+       "Young's modulus of the cage (materials.cage's file unless set).",
+       {},
+       above(0)},
+      {"materials.cage_poisson_ratio",
+       K::number,
+       "catalogue",
+       "-",
+       "Poisson's ratio of the cage.",
+       {},
+       in_closed_open(0, 0.5)},
+      {"materials.cage_density",
+       K::number,
+       "catalogue",
+       "kg/m^3",
+       "Density of the cage.",
+       {},
+       above(0)},
+      {"materials.cage_conductivity",
+       K::number,
+       "catalogue",
+       "S/m",
+       "Electrical conductivity of the cage.",
+       {},
+       at_least(0)},
 
       {"rings.mode",
        K::string,
@@ -879,9 +966,20 @@ void collect(const toml::table& table, const std::string& prefix, const std::str
   }
 }
 
+// The shortest decimal that reads back as the same double (std::to_chars), as a TOML float:
+// "0.3", not "0.29999999999999999"; "26100.0", not "26100".
+std::string toml_float(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
+  std::string text(buffer, end);
+  if (text.find_first_of(".eE") == std::string::npos) text += ".0";
+  return text;
+}
+
 std::string toml_literal(const SceneValue& v) {
   std::ostringstream os;
-  os.precision(17);
   std::visit(
       [&](const auto& x) {
         using T = std::decay_t<decltype(x)>;
@@ -891,11 +989,10 @@ std::string toml_literal(const SceneValue& v) {
           os << (x ? "true" : "false");
         } else if constexpr (std::is_same_v<T, std::vector<double>>) {
           os << "[";
-          for (std::size_t i = 0; i < x.size(); ++i) os << (i ? ", " : "") << x[i];
+          for (std::size_t i = 0; i < x.size(); ++i) os << (i ? ", " : "") << toml_float(x[i]);
           os << "]";
         } else if constexpr (std::is_same_v<T, double>) {
-          os << x;
-          if (std::isfinite(x) && x == std::floor(x) && std::abs(x) < 1e15) os << ".0";
+          os << toml_float(x);
         } else {
           os << x;
         }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <variant>
 
 namespace bearingsim::app {
 
@@ -27,6 +28,24 @@ json spread(const std::vector<double>& values) {
   }
   if (n == 0) return nullptr;
   return {{"mean", sum / double(n)}, {"min", lo}, {"max", hi}};
+}
+
+// One dataset of a group: its values, its shape and its H5MD unit (docs/output.md, "H5MD";
+// empty for a count, an index or a ratio).
+struct Dataset {
+  const char* name;
+  std::variant<const std::vector<double>*, const std::vector<std::int64_t>*> values;
+  output::Shape shape;
+  const char* unit;
+};
+
+void write_datasets(output::H5File& file, const std::string& group,
+                    const std::vector<Dataset>& datasets) {
+  for (const Dataset& d : datasets) {
+    const std::string path = group + "/" + d.name;
+    std::visit([&](const auto* values) { file.write_dataset(path, *values, d.shape); }, d.values);
+    if (*d.unit != '\0') file.set_attribute(path, "unit", d.unit);
+  }
 }
 
 double median(std::vector<double> v) {
@@ -102,20 +121,21 @@ void DischargeRecord::write(output::H5File& file) const {
   if (window_time_.empty()) return;
   const std::size_t w = window_time_.size(), z = std::size_t(balls_), p = time_.size();
   const std::string drive = "/observables/drive";
-  file.write_dataset(drive + "/window_time", window_time_, {w});
-  file.write_dataset(drive + "/bearing_capacitance", bearing_capacitance_, {w});
-  file.write_dataset(drive + "/bvr_closed_form", bvr_closed_, {w});
-  file.write_dataset(drive + "/bvr_measured", bvr_measured_, {w});
-  file.write_dataset(drive + "/discharges", window_discharges_, {w});
-  file.write_dataset(drive + "/critical_voltage", critical_voltage_, {w});
-  file.write_dataset(drive + "/threshold", threshold_, {w, z, 2});
-  file.write_dataset(drive + "/contact_load", load_, {w, z, 2});
-  file.write_dataset(drive + "/entrainment_speed", speed_, {w, z, 2});
-  file.write_dataset(drive + "/film_minimum", film_minimum_, {w, z, 2});
-  file.write_dataset(drive + "/time", time_, {p});
-  file.write_dataset(drive + "/common_mode", common_mode_, {p});
-  file.write_dataset(drive + "/bearing_voltage", bearing_voltage_, {w, p});
-  file.write_dataset(drive + "/bearing_current", bearing_current_, {w, p});
+  write_datasets(file, drive,
+                 {{"window_time", &window_time_, {w}, "s"},
+                  {"bearing_capacitance", &bearing_capacitance_, {w}, "F"},
+                  {"bvr_closed_form", &bvr_closed_, {w}, ""},
+                  {"bvr_measured", &bvr_measured_, {w}, ""},
+                  {"discharges", &window_discharges_, {w}, ""},
+                  {"critical_voltage", &critical_voltage_, {w}, "V"},
+                  {"threshold", &threshold_, {w, z, 2}, "V"},
+                  {"contact_load", &load_, {w, z, 2}, "N"},
+                  {"entrainment_speed", &speed_, {w, z, 2}, "m s-1"},
+                  {"film_minimum", &film_minimum_, {w, z, 2}, "m"},
+                  {"time", &time_, {p}, "s"},
+                  {"common_mode", &common_mode_, {p}, "V"},
+                  {"bearing_voltage", &bearing_voltage_, {w, p}, "V"},
+                  {"bearing_current", &bearing_current_, {w, p}, "A"}});
   file.set_attribute(drive, "meaning",
                      "one inverter-drive transient per window (from rest, on the network as "
                      "sampled at window_time): time [s] within the window, common_mode and "
@@ -144,17 +164,18 @@ void DischargeRecord::write(output::H5File& file) const {
     race[k] = d.race;
   }
   const std::string g = "/observables/discharges";
-  file.write_dataset(g + "/window_time", window, {n});
-  file.write_dataset(g + "/time", time, {n});
-  file.write_dataset(g + "/run_time", run_time, {n});
-  file.write_dataset(g + "/duration", duration, {n});
-  file.write_dataset(g + "/ball", ball, {n});
-  file.write_dataset(g + "/race", race, {n});
-  file.write_dataset(g + "/voltage", voltage, {n});
-  file.write_dataset(g + "/peak_current", peak, {n});
-  file.write_dataset(g + "/charge", charge, {n});
-  file.write_dataset(g + "/energy", energy, {n});
-  file.write_dataset(g + "/current_density", density, {n});
+  write_datasets(file, g,
+                 {{"window_time", &window, {n}, "s"},
+                  {"time", &time, {n}, "s"},
+                  {"run_time", &run_time, {n}, "s"},
+                  {"duration", &duration, {n}, "s"},
+                  {"ball", &ball, {n}, ""},
+                  {"race", &race, {n}, ""},
+                  {"voltage", &voltage, {n}, "V"},
+                  {"peak_current", &peak, {n}, "A"},
+                  {"charge", &charge, {n}, "C"},
+                  {"energy", &energy, {n}, "J"},
+                  {"current_density", &density, {n}, "A m-2"}});
   file.set_attribute(g, "meaning",
                      "one row per discharge: its window's time and its time within the window "
                      "[s] (run_time their sum), duration [s], ball, race (0 = outer, 1 = inner), "

@@ -33,12 +33,19 @@ import h5py
 import numpy as np
 
 SHORT = ["--set", "time.duration=0.001"]
-SCENES = ["6208_rigid_static", "6208_lubricated", "6208_elastic_static"]
+SCENES = ["6208_rigid_static", "6208_lubricated", "6208_elastic_static", "6208_inverter"]
 # As the elastic CLI test makes it small: a few seconds, with the stress field.
 ELASTIC_SMALL = ["--set", "rings.particles=1500", "--set", "rings.threads=1", "--set",
                  "time.duration=0.00004", "--set", "time.dt=2e-8", "--set",
                  "output.interval=0.00002", "--set", "load.ramp=0.00002", "--set",
                  "effects.stress=true"]
+
+# The inverter drive shortened (as its CLI test makes it small, 0.8 ms): drive windows at
+# 0.4, 0.6 and 0.8 ms with the shaft up to speed.
+INVERTER_SHORT = ["--set", "rings.particles=3000", "--set", "time.dt=2e-8", "--set",
+                  "time.duration=0.0008", "--set", "drive.from=0.0004", "--set",
+                  "shaft.ramp_start=0.0001", "--set", "shaft.ramp=0.0003"]
+SETTINGS = {"6208_elastic_static": ELASTIC_SMALL, "6208_inverter": INVERTER_SHORT}
 
 # Datasets without a physical unit (docs/output.md, "H5MD"): counts, indices, flags, a ratio.
 DIMENSIONLESS = [
@@ -49,6 +56,8 @@ DIMENSIONLESS = [
     r"/observables/micro_contacts/(ball|race|particle)",
     r"/observables/micro_contacts/frame_rows/value",
     r"/particles/\w+/vertex_index",
+    r"/observables/drive/(bvr_closed_form|bvr_measured|discharges)",
+    r"/observables/discharges/(ball|race)",
 ]
 # Units the physics fixes, independently of how the writer spells the rest.
 EXPECTED_UNITS = {
@@ -64,6 +73,19 @@ EXPECTED_UNITS = {
     r"/observables/capacitance/value": "F",
     r"/observables/micro_contacts/normal_force": "N",
     r"/particles/\w+/(stress|von_mises)/value": "Pa",
+    r"/observables/drive/(window_time|time)": "s",
+    r"/observables/drive/(critical_voltage|threshold|common_mode|bearing_voltage)": "V",
+    r"/observables/drive/bearing_current": "A",
+    r"/observables/drive/bearing_capacitance": "F",
+    r"/observables/drive/contact_load": "N",
+    r"/observables/drive/entrainment_speed": "m s-1",
+    r"/observables/drive/film_minimum": "m",
+    r"/observables/discharges/(window_time|time|run_time|duration)": "s",
+    r"/observables/discharges/voltage": "V",
+    r"/observables/discharges/peak_current": "A",
+    r"/observables/discharges/charge": "C",
+    r"/observables/discharges/energy": "J",
+    r"/observables/discharges/current_density": "A m-2",
     r".*/time": "s",
     r".*/frequency": "Hz",
 }
@@ -242,6 +264,16 @@ def check_open_flag(f, label):
           set(np.unique(flag)) <= {0, 1})
 
 
+def check_drive(f, label):
+    """The drive's datasets are there with their units (check_units) and not empty."""
+    drive, discharges = f.get("observables/drive"), f.get("observables/discharges")
+    check(f"{label}: /observables/drive and /observables/discharges are written",
+          drive is not None and discharges is not None and drive["window_time"].size > 0,
+          "" if drive is None else f"{drive['window_time'].size} windows")
+    if drive is not None and discharges is not None:
+        print(f"     ({drive['window_time'].size} windows, {discharges['voltage'].size} discharges)")
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
@@ -251,8 +283,8 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for scene in SCENES:
             out = Path(tmp) / scene
-            extra = ELASTIC_SMALL if "elastic" in scene else []
-            p = subprocess.run([cli, "run", str(scenes / f"{scene}.toml"), *(extra or SHORT),
+            p = subprocess.run([cli, "run", str(scenes / f"{scene}.toml"),
+                                *SETTINGS.get(scene, SHORT),
                                 "--out", str(out)], capture_output=True, text=True, timeout=300)
             if not check(f"{scene}: runs", p.returncode == 0, p.stderr.strip()):
                 continue
@@ -263,6 +295,8 @@ def main():
                 check_units(f, scene)
                 if "elastic" not in scene:  # the elastic scene has no circuit
                     check_open_flag(f, scene)
+                if scene == "6208_inverter":
+                    check_drive(f, scene)
     print(f"{passed} passed, {failed} failed")
     sys.exit(0 if failed == 0 else 1)
 
