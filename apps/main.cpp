@@ -14,6 +14,7 @@
 #include "run/calibrate.hpp"
 #include "run/cases.hpp"
 #include "run/collect.hpp"
+#include "run/compare.hpp"
 #include "run/memory_estimate.hpp"
 #include "run/report.hpp"
 #include "run/run.hpp"
@@ -22,6 +23,7 @@
 #include "run/static.hpp"
 #include "run/study.hpp"
 #include "run/sweep.hpp"
+#include "scene/catalogue.hpp"
 #include "scene/scene.hpp"
 #include "support/registry.hpp"
 #include "version.hpp"
@@ -47,11 +49,14 @@ struct CliOptions {
   int calibration_particles = 2000, jobs = 1;
   std::vector<std::string> vary, reference;
   bool markdown = false;
+  std::string compare_a, compare_b;
+  app::CompareOptions compare;
 };
 
 // The subcommands, by what they produce.
 struct Commands {
-  CLI::App *run, *report, *netlist, *statics, *calibrate, *study, *sweep, *collect, *keys, *show;
+  CLI::App *run, *report, *netlist, *statics, *calibrate, *study, *sweep, *collect, *keys, *show,
+      *compare;
 };
 
 // Runs of one scene: run, netlist, static, calibrate.
@@ -163,10 +168,23 @@ void add_info_commands(CLI::App& cli, CliOptions& o, Commands& c) {
   c.report->add_option("dir", o.report_dir, "Output folder of a run or a sweep")->required();
   c.report->add_flag("--quiet,-q", o.quiet, "Only warnings and errors");
 
+  c.compare = cli.add_subcommand(
+      "compare",
+      "Two runs' summary numbers side by side with their relative differences; exit 0 when "
+      "all agree within --rtol, 1 otherwise");
+  c.compare->add_option("A", o.compare_a, "A results folder (or its summary.json)")->required();
+  c.compare->add_option("B", o.compare_b, "Another results folder (or summary.json)")->required();
+  c.compare->add_option("--rtol", o.compare.rtol, "Relative tolerance")->capture_default_str();
+  c.compare->add_option("--atol", o.compare.atol, "Absolute tolerance (for numbers near zero)")
+      ->capture_default_str();
+  c.compare->add_flag("--differences", o.compare.differences_only,
+                      "Only the numbers beyond the tolerance");
+
   c.keys = cli.add_subcommand("keys", "List every scene key with its default and unit");
   c.keys->add_flag("--markdown", o.markdown, "As the Markdown table of docs/keys.md");
 
-  c.show = cli.add_subcommand("scene", "Print a scene with every default filled in");
+  c.show =
+      cli.add_subcommand("scene", "Print a scene with every default and catalogue value filled in");
   c.show->add_option("scene", o.scene_path, "Scene file (TOML)");
   c.show->add_option("--set", o.overrides, "Override a scene key")->take_all();
 }
@@ -306,10 +324,12 @@ int run_command(const CliOptions& o, bool netlists_given) {
 int dispatch(const Commands& c, CliOptions& o) {
   if (*c.keys) return keys_command(o);
   if (*c.show) {
-    std::cout << app::Scene::load(o.scene_path, o.overrides).effective_toml();
+    std::cout
+        << app::with_catalogue_values(app::Scene::load(o.scene_path, o.overrides)).effective_toml();
     return 0;
   }
   if (*c.report) return app::make_report(o.report_dir, o.quiet);
+  if (*c.compare) return app::compare_command(o.compare_a, o.compare_b, o.compare, std::cout);
   for (const CLI::App* sub : {c.run, c.netlist, c.sweep})
     if (*sub && sub->count("--electrical") > 0 && o.electrical.empty())
       return fail(app::exit_bad_input,

@@ -9,11 +9,13 @@
 
 #include <csignal>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "output/run_folder.hpp"
+#include "run/compare.hpp"
 #include "run/run_command.hpp"
 #include "run/sweep.hpp"
 #include "scene/scene.hpp"
@@ -95,8 +97,9 @@ py::dict run(const std::string& scene, const std::vector<std::string>& overrides
 
 int sweep(const std::string& scene, const std::vector<std::string>& overrides,
           const std::vector<std::string>& vary, const std::string& out, bool overwrite, bool quiet,
-          int jobs, const std::string& program) {
-  return translating_errors([&] {
+          int jobs, const std::string& program, const py::object& progress) {
+  ProgressRelay relay{progress, std::nullopt};
+  const int code = translating_errors([&] {
     std::vector<app::Variation> variations;
     for (const std::string& v : vary) variations.push_back(app::parse_variation(v));
     app::SweepOptions options;
@@ -105,8 +108,43 @@ int sweep(const std::string& scene, const std::vector<std::string>& overrides,
     options.overwrite = overwrite;
     options.jobs = jobs;
     options.program = program;
+    if (!progress.is_none()) {
+      // A raising callback interrupts the case that runs and stops the sweep there.
+      options.on_progress = [&relay](double f) { relay(f); };
+      options.stop_requested = [&relay] { return relay.error.has_value(); };
+    }
     return app::run_sweep(scene, overrides, variations, options);
   });
+  if (relay.error) throw std::move(*relay.error);
+  return code;
+}
+
+// `bearingsim compare A B`: the table's rows, the count beyond the tolerance and the table
+// as the CLI prints it.
+py::dict compare(const std::string& a, const std::string& b, double rtol, double atol) {
+  app::CompareOptions options;
+  options.rtol = rtol;
+  options.atol = atol;
+  std::string table;
+  const app::SummaryComparison c = translating_errors([&] {
+    std::ostringstream out;
+    app::compare_command(a, b, options, out);
+    table = out.str();
+    return app::compare_summaries(app::read_summary(a, "A"), app::read_summary(b, "B"), options);
+  });
+  py::list rows;
+  auto value = [](const nlohmann::json& v) -> py::object {
+    if (v.is_null()) return py::none();
+    if (v.is_number_integer()) return py::int_(v.get<long long>());
+    return py::float_(v.get<double>());
+  };
+  for (const app::ComparedNumber& n : c.numbers)
+    rows.append(py::make_tuple(n.path, value(n.a), value(n.b), n.relative, n.within));
+  py::dict result;
+  result["rows"] = rows;
+  result["beyond"] = c.beyond;
+  result["table"] = table;
+  return result;
 }
 
 const char* type_name(app::KeyType type) {
@@ -150,7 +188,10 @@ PYBIND11_MODULE(_bearingsim, m) {
         "What `bearingsim run` does; returns status, exit_code, error and the summary as JSON");
   m.def("sweep", &sweep, py::arg("scene"), py::arg("overrides"), py::arg("vary"), py::arg("out"),
         py::arg("overwrite"), py::arg("quiet"), py::arg("jobs"), py::arg("program"),
-        "What `bearingsim sweep` does; returns its exit code");
+        py::arg("progress"), "What `bearingsim sweep` does; returns its exit code");
+  m.def("compare", &compare, py::arg("a"), py::arg("b"), py::arg("rtol"), py::arg("atol"),
+        "What `bearingsim compare A B` does: rows (quantity, a, b, relative, within), beyond, "
+        "table");
   m.def("keys", &keys, "The scene key table (`bearingsim keys`)");
   m.def("keys_markdown", &app::scene_keys_markdown, "The key table as docs/keys.md's Markdown");
   m.def("version_line", &app::version_line, "What `bearingsim --version` prints");

@@ -68,13 +68,16 @@ CaseResult from_outcome(const RunOutcome& o) {
   return r;
 }
 
-CaseResult run_in_process(const CaseRunOptions& options, const CaseSpec& c) {
+// `on_progress`: the case's own fraction done (RunOptions::on_progress), or empty.
+CaseResult run_in_process(const CaseRunOptions& options, const CaseSpec& c,
+                          std::function<void(double)> on_progress = {}) {
   std::vector<std::string> all = options.overrides;
   all.insert(all.end(), c.settings.begin(), c.settings.end());
   RunOptions ro;
   ro.out_dir = options.out_dir / c.name;
   ro.quiet = options.quiet;
   ro.overwrite = options.overwrite;
+  ro.on_progress = std::move(on_progress);
   try {
     return from_outcome(run_scene(Scene::load(options.scene_path, all), ro));
   } catch (const std::exception& e) {
@@ -150,7 +153,9 @@ void run_spawned(const CaseRunOptions& options, const std::vector<CaseSpec>& cas
   const int threads = std::max(1, cores / options.jobs);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
+  std::size_t done = 0;
   while (next < mine.size() || !running.empty()) {
+    if (options.stop_requested && options.stop_requested()) next = mine.size();
     while (next < mine.size() && int(running.size()) < options.jobs) {
       const std::size_t k = mine[next++];
       progress(options, cr, k, cases.size(), cases[k].name);
@@ -164,6 +169,7 @@ void run_spawned(const CaseRunOptions& options, const std::vector<CaseSpec>& cas
     const std::size_t k = it->second;
     running.erase(it);
     results[k] = finished_case(options.out_dir / cases[k].name, status);
+    if (options.on_progress) options.on_progress(double(++done) / double(mine.size()));
     if (!options.quiet && results[k].status != "complete")
       std::fprintf(stderr, "%s: %s did not complete (%s): %s\n", options.label.c_str(),
                    cases[k].name.c_str(), results[k].status.c_str(), results[k].error.c_str());
@@ -292,9 +298,16 @@ std::vector<CaseResult> run_cases(const CaseRunOptions& options,
   if (options.jobs > 1) {
     run_spawned(options, cases, mine, cr, results);
   } else {
-    for (std::size_t k : mine) {
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      const std::size_t k = mine[i];
+      if (options.stop_requested && options.stop_requested()) break;
       progress(options, cr, k, cases.size(), cases[k].name);
-      results[k] = run_in_process(options, cases[k]);
+      std::function<void(double)> case_progress;
+      if (options.on_progress)
+        case_progress = [&options, i, n = double(mine.size())](double f) {
+          options.on_progress((double(i) + f) / n);
+        };
+      results[k] = run_in_process(options, cases[k], std::move(case_progress));
       if (!options.quiet && results[k].status != "complete")
         std::fprintf(stderr, "%s: %s did not complete (%s): %s\n", options.label.c_str(),
                      cases[k].name.c_str(), results[k].status.c_str(), results[k].error.c_str());

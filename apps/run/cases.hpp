@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,12 @@ struct CaseRunOptions {
   std::string label = "sweep";  // for progress lines
   // The `bearingsim` program the child processes run (jobs > 1); empty: this executable.
   std::filesystem::path program;
+  // Called with the fraction of this process's cases done (0..1): within a case from its
+  // run loop (in-process, at most every 0.1 s), at each case's end with child processes.
+  std::function<void(double fraction)> on_progress;
+  // Asked before each case starts: true stops the sweep there (the remaining cases are
+  // "not run"). The Python package stops when its progress callback raised.
+  std::function<bool()> stop_requested;
 };
 
 // The MPI job this process belongs to (world size 1 without one). MPI is initialised by

@@ -193,6 +193,8 @@ int run_sweep(const std::string& scene_path, const std::vector<std::string>& ove
   run.jobs = options.jobs;
   run.shard = options.shard;
   run.program = options.program;
+  run.on_progress = options.on_progress;
+  run.stop_requested = options.stop_requested;
   run.label = "sweep";
   std::filesystem::create_directories(options.out_dir);
   if (cluster_rank().rank == 0)  // what `bearingsim collect` needs to make the table

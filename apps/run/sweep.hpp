@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct SweepOptions {
   int jobs = 1;                   // cases at a time (child processes)
   Shard shard;                    // one part of a batch job array: no table (`bearingsim collect`)
   std::filesystem::path program;  // the CLI the cases run in when jobs > 1 (empty: this one)
+  // The sweep's fraction done and its stop (CaseRunOptions: the Python package's).
+  std::function<void(double fraction)> on_progress;
+  std::function<bool()> stop_requested;
 };
 
 // Every scene is checked before the first run starts. A case that does not complete is

@@ -25,7 +25,8 @@ from pathlib import Path
 from .errors import BearingsimError, NotARunFolder, SceneError, SimulationError
 from .reader import Run, Sweep, load
 
-__all__ = ["run", "sweep", "load", "keys", "version", "Run", "Sweep", "BearingsimError",
+__all__ = ["run", "sweep", "load", "compare", "keys", "version", "Run", "Sweep", "Comparison",
+           "BearingsimError",
            "SceneError", "SimulationError", "NotARunFolder"]
 
 _module = None
@@ -140,18 +141,59 @@ def run(scene: str | os.PathLike | None = None, set=None, out="out", *, overwrit
 
 
 def sweep(scene: str | os.PathLike | None, vary: dict, out="sweep", *, set=None,
-          overwrite=False, quiet=True, jobs=1) -> Sweep:
+          overwrite=False, quiet=True, jobs=1, progress=None) -> Sweep:
     """Runs a scene once per combination of the varied keys' values, as `bearingsim sweep`
     does: one run folder per case under OUT, and sweep.json / sweep.csv; returns its Sweep.
 
     vary: {key: [values]}. Every case's scene is checked before the first runs (SceneError).
     A case that fails does not stop the others: its row's status says so, and the Sweep's
-    exit_code is the CLI's. jobs > 1 runs cases in parallel processes of the CLI."""
+    exit_code is the CLI's. jobs > 1 runs cases in parallel processes of the CLI.
+    progress: as run's, with the fraction of the whole sweep done (within each case about
+    every 0.1 s; with jobs > 1 at each case's end); an exception it raises interrupts the
+    running case, stops the sweep (the remaining cases are "not run") and is raised here."""
     variations = [f"{k}={','.join(_literal(v) for v in values)}" for k, values in vary.items()]
-    code = _compiled().sweep("" if scene is None else os.fspath(scene), _overrides(set),
-                             variations, os.fspath(out), overwrite, quiet, int(jobs),
-                             _compiled_cli() if jobs > 1 else "")
+    callback, _ = _progress_callback(progress)
+    try:
+        code = _compiled().sweep("" if scene is None else os.fspath(scene), _overrides(set),
+                                 variations, os.fspath(out), overwrite, quiet, int(jobs),
+                                 _compiled_cli() if jobs > 1 else "", callback)
+    finally:
+        if hasattr(callback, "close"):
+            callback.close()
+    if callback is not None:
+        callback(1.0)
     return Sweep(out, code)
+
+
+class Comparison:
+    """Two runs' summaries side by side (`bearingsim compare A B`): `rows` are (quantity,
+    a, b, relative difference, within) for every number of either summary (None on the
+    side without it), `beyond` counts those outside the tolerance, `ok` is beyond == 0,
+    `table` (and str()) the CLI's table."""
+
+    def __init__(self, result: dict):
+        self.rows = [tuple(r) for r in result["rows"]]
+        self.beyond = int(result["beyond"])
+        self.ok = self.beyond == 0
+        self.table = result["table"]
+
+    def __bool__(self):
+        return self.ok
+
+    def __str__(self):
+        return self.table
+
+    def __repr__(self):
+        return f"<Comparison: {len(self.rows)} numbers, {self.beyond} beyond the tolerance>"
+
+
+def compare(a, b, *, rtol: float = 1e-9, atol: float = 0.0) -> Comparison:
+    """Compares two results folders (or summary.json files) as `bearingsim compare A B
+    --rtol R --atol T` does; a Run works too. Raises SceneError for a folder without a
+    summary or a bad tolerance (the CLI's exit 2)."""
+    def path(x):
+        return os.fspath(x.folder if isinstance(x, Run) else x)
+    return Comparison(_compiled().compare(path(a), path(b), float(rtol), float(atol)))
 
 
 def _compiled_cli() -> str:

@@ -172,6 +172,58 @@ def test_sweep_runs_every_value_into_its_folder(scratch):
     assert isinstance(bearingsim.load(scratch / "sweep"), bearingsim.Sweep)
 
 
+def test_sweep_progress_reaches_the_callback_and_an_exception_stops_the_sweep(scratch):
+    scene, settings = CASES["dynamic"]
+    base = {**settings, "time.duration": 0.0003}
+    fractions = []
+    s = bearingsim.sweep(SCENES / scene, vary={"load.Fr": [-2000, -3000]}, set=base,
+                         out=scratch / "sweep_progress", progress=fractions.append)
+    assert s.exit_code == 0 and fractions and fractions[-1] == 1.0
+    assert all(0.0 <= f <= 1.0 for f in fractions) and fractions == sorted(fractions)
+    # Within the first case the fraction stays below one half (two cases).
+    assert any(0.0 < f < 0.5 for f in fractions), fractions
+
+    class Stop(Exception):
+        pass
+
+    def stop_in_first_case(fraction):
+        if fraction > 0.0:
+            raise Stop(fraction)
+    with pytest.raises(Stop):
+        bearingsim.sweep(SCENES / scene, vary={"load.Fr": [-2000, -3000, -4000]},
+                         set={**base, "time.duration": 0.01}, out=scratch / "sweep_stopped",
+                         progress=stop_in_first_case)
+    first = bearingsim.load(scratch / "sweep_stopped" / "load.Fr=-2000")
+    assert first.status == "interrupted"
+    # The sweep stopped there: the other cases never started.
+    assert not (scratch / "sweep_stopped" / "load.Fr=-3000" / "summary.json").exists()
+    assert not (scratch / "sweep_stopped" / "load.Fr=-4000").exists()
+
+
+def test_compare_is_the_cli_compare(scratch):
+    scene, settings = CASES["static"]
+    a, b = scratch / "compare_a", scratch / "compare_b"
+    ra = bearingsim.run(SCENES / scene, set=settings, out=a)
+    bearingsim.run(SCENES / scene, set={**settings, "load.Fr": -4400}, out=b)
+    same = bearingsim.compare(ra, a / "summary.json")
+    assert same.ok and same.beyond == 0 and all(row[4] for row in same.rows)
+    differ = bearingsim.compare(a, b)
+    cli_run = subprocess.run([CLI, "compare", str(a), str(b)], capture_output=True, text=True)
+    assert not differ and cli_run.returncode == 1
+    assert str(differ) == cli_run.stdout
+    rows = {row[0]: row for row in differ.rows}
+    qa = read_summary(a)["load_distribution"]["Qmax_N"]
+    qb = read_summary(b)["load_distribution"]["Qmax_N"]
+    _, ta, tb, rel, within = rows["load_distribution.Qmax_N"]
+    assert (ta, tb) == (qa, qb) and not within
+    assert math.isclose(rel, abs(qa - qb) / max(abs(qa), abs(qb)), rel_tol=1e-12)
+    assert bearingsim.compare(a, b, rtol=1.0).ok
+    with pytest.raises(bearingsim.SceneError, match="--rtol"):
+        bearingsim.compare(a, b, rtol=-1)
+    with pytest.raises(bearingsim.SceneError, match="B = "):
+        bearingsim.compare(a, scratch / "nowhere")
+
+
 def test_load_follows_a_run_while_it_goes(scratch):
     """SWMR: frames read while the CLI still writes them, the same frames once it stopped."""
     scene, settings = CASES["dynamic"]
