@@ -308,6 +308,7 @@ std::vector<CaseResult> run_cases(const CaseRunOptions& options,
           options.on_progress((double(i) + f) / n);
         };
       results[k] = run_in_process(options, cases[k], std::move(case_progress));
+      if (options.on_progress) options.on_progress(double(i + 1) / double(mine.size()));
       if (!options.quiet && results[k].status != "complete")
         std::fprintf(stderr, "%s: %s did not complete (%s): %s\n", options.label.c_str(),
                      cases[k].name.c_str(), results[k].status.c_str(), results[k].error.c_str());

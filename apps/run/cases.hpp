@@ -47,8 +47,8 @@ struct CaseRunOptions {
   std::string label = "sweep";  // for progress lines
   // The `bearingsim` program the child processes run (jobs > 1); empty: this executable.
   std::filesystem::path program;
-  // Called with the fraction of this process's cases done (0..1): within a case from its
-  // run loop (in-process, at most every 0.1 s), at each case's end with child processes.
+  // Called with the fraction of this process's cases done (0..1): at each case's end, and
+  // in-process also within a case from its run loop (at most every 0.1 s).
   std::function<void(double fraction)> on_progress;
   // Asked before each case starts: true stops the sweep there (the remaining cases are
   // "not run"). The Python package stops when its progress callback raised.

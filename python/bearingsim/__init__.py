@@ -148,8 +148,8 @@ def sweep(scene: str | os.PathLike | None, vary: dict, out="sweep", *, set=None,
     vary: {key: [values]}. Every case's scene is checked before the first runs (SceneError).
     A case that fails does not stop the others: its row's status says so, and the Sweep's
     exit_code is the CLI's. jobs > 1 runs cases in parallel processes of the CLI.
-    progress: as run's, with the fraction of the whole sweep done (within each case about
-    every 0.1 s; with jobs > 1 at each case's end); an exception it raises interrupts the
+    progress: as run's, with the fraction of the whole sweep done (at each case's end, and
+    with jobs = 1 within each case about every 0.1 s); an exception it raises interrupts the
     running case, stops the sweep (the remaining cases are "not run") and is raised here."""
     variations = [f"{k}={','.join(_literal(v) for v in values)}" for k, values in vary.items()]
     callback, _ = _progress_callback(progress)

@@ -82,7 +82,10 @@ def differences(a, b, path=""):
 
 
 def git(source, *args):
-    r = subprocess.run(["git", "-C", str(source), *args], capture_output=True, text=True)
+    try:
+        r = subprocess.run(["git", "-C", str(source), *args], capture_output=True, text=True)
+    except FileNotFoundError:  # no git on this machine: nothing to compare with
+        return None
     return r.stdout.strip() if r.returncode == 0 else None
 
 

@@ -180,8 +180,8 @@ def test_sweep_progress_reaches_the_callback_and_an_exception_stops_the_sweep(sc
                          out=scratch / "sweep_progress", progress=fractions.append)
     assert s.exit_code == 0 and fractions and fractions[-1] == 1.0
     assert all(0.0 <= f <= 1.0 for f in fractions) and fractions == sorted(fractions)
-    # Within the first case the fraction stays below one half (two cases).
-    assert any(0.0 < f < 0.5 for f in fractions), fractions
+    # Each case's end: half of the sweep after the first of two.
+    assert 0.5 in fractions, fractions
 
     class Stop(Exception):
         pass
