@@ -275,7 +275,17 @@ int netlist_command(CliOptions o) {
     throw;
   }
   std::filesystem::remove_all(scratch);
-  if (outcome.status != "complete") return fail(outcome.exit_code, outcome.error);
+  if (outcome.status != "complete") {
+    std::filesystem::remove(o.netlist_out);  // never a netlist of another time
+    return fail(outcome.exit_code, "netlist: no netlist for --at " + std::to_string(o.netlist_at) +
+                                       " s: " + outcome.error);
+  }
+  if (outcome.settled)
+    return fail(app::exit_bad_input, "netlist: --at " + std::to_string(o.netlist_at) +
+                                         " s lies past where the run "
+                                         "settled (time.stop_when_settled, t = " +
+                                         std::to_string(outcome.end_time) +
+                                         " s): no netlist written");
   if (!o.quiet) std::fprintf(stderr, "bearingsim: netlist written to %s\n", o.netlist_out.c_str());
   return 0;
 }

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <complex>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
@@ -98,6 +99,14 @@ struct DriveSettings {
   double extinction_current = 1e-3;      // [A]
   double harmful_current_density = 1e5;  // [A/m²] 0.1 A/mm²: damage starts above it
   bool breakdown = true;                 // false: the films hold (the divider alone)
+  double recovery_time = 0.0;            // [s] a film holds this long after its arc
+  bool inherit_charge = false;           // windows go on from the last one's end (DriveState)
+};
+// Where a drive transient ended: the time since the drive switched on and every node's
+// voltage by name (the charges it leaves), from which the next window goes on.
+struct DriveState {
+  double elapsed = 0.0;  // [s]
+  std::map<std::string, double> voltages;
 };
 struct DriveDischarge {
   int ball = 0, race = 0;  // race as mechanics::RaceId
@@ -121,6 +130,7 @@ struct DriveSignal {
   // capacitive divider (a boundary contact a short); +inf when no film can break down.
   double critical_voltage = 0.0;
   std::vector<DriveDischarge> discharges;
+  DriveState end;  // the state at the end of the transient
 };
 
 class BearingCircuit {
@@ -158,9 +168,12 @@ class BearingCircuit {
   // impedance at the bridge's frequency, computed here by an AC solve.
   BridgeSignal bridge_transient(const BridgeSettings& bridge,
                                 electrics::Backend* backend = nullptr) const;
-  // The lubricated network as last sampled under the inverter drive (drive_transient.cpp).
-  DriveSignal drive_transient(const DriveSettings& drive,
-                              electrics::Backend* backend = nullptr) const;
+  // The lubricated network as last sampled under the inverter drive (drive_transient.cpp):
+  // from rest (the drive switching on), or going on from `from` (a window's end state: the
+  // staircase from from->elapsed, every node that has a voltage there starting at it, the
+  // others at 0 V).
+  DriveSignal drive_transient(const DriveSettings& drive, electrics::Backend* backend = nullptr,
+                              const DriveState* from = nullptr) const;
 
  private:
   int balls_;

@@ -28,8 +28,8 @@ double BearingCircuit::critical_bearing_voltage(const std::vector<double>& thres
   return critical;
 }
 
-DriveSignal BearingCircuit::drive_transient(const DriveSettings& drive,
-                                            electrics::Backend* backend) const {
+DriveSignal BearingCircuit::drive_transient(const DriveSettings& drive, electrics::Backend* backend,
+                                            const DriveState* from) const {
   if (!film_)
     throw std::invalid_argument("drive: a drive needs lubricated contacts (lubrication.model)");
   if (drive.periods < 1 || drive.points_per_period < 8 || !(drive.breakdown_field > 0.0))
@@ -57,9 +57,11 @@ DriveSignal BearingCircuit::drive_transient(const DriveSettings& drive,
   // nanoampere) is far below both, and above what the dense solves' rounding reaches at the
   // restarts (the default 1e-12 is not).
   options.absolute_tolerance = 1e-9;
-  electrics::add_motor(net, drive.motor,
-                       electrics::common_mode_voltage(drive.inverter, options.stop_time), "winding",
-                       network_.node_name(inner_));
+  const double elapsed = from ? from->elapsed : 0.0;
+  electrics::add_motor(
+      net, drive.motor,
+      electrics::continued_common_mode_voltage(drive.inverter, elapsed, options.stop_time),
+      "winding", network_.node_name(inner_));
   if (drive.motor.bearings > 1 && out.bearing_capacitance > 0.0)
     net.add_capacitor("c_other_bearings", inner_, 0,
                       (drive.motor.bearings - 1) * out.bearing_capacitance,
@@ -79,12 +81,24 @@ DriveSignal BearingCircuit::drive_transient(const DriveSettings& drive,
     gap.arc_voltage = drive.arc_voltage;
     gap.arc_resistance = drive.arc_resistance;
     gap.extinction_current = drive.extinction_current;
+    gap.recovery_time = drive.recovery_time;
     out.thresholds[i] = gap.threshold_voltage;
     options.gaps.push_back(gap);
     gap_contact.push_back(i);
   }
   out.critical_voltage = critical_bearing_voltage(out.thresholds);
+  if (from) {
+    // Going on: the charges the last window left (docs/model.md §14.5).
+    options.initial_voltages.assign(net.node_count(), 0.0);
+    for (electrics::NodeId n = 1; n < net.node_count(); ++n) {
+      const auto found = from->voltages.find(net.node_name(n));
+      if (found != from->voltages.end()) options.initial_voltages[n] = found->second;
+    }
+  }
   const electrics::TransientSolution t = solver.solve_transient(net, options);
+  out.end.elapsed = elapsed + options.stop_time;
+  for (electrics::NodeId n = 1; n < net.node_count(); ++n)
+    out.end.voltages[net.node_name(n)] = t.node_voltages.back()[n];
   const electrics::NodeId winding = net.node("winding");
   const double first_breakdown =
       t.discharges.empty() ? options.stop_time : t.discharges.front().start;

@@ -58,18 +58,22 @@ struct AcSolution : Solution<std::complex<double>> {
 // A transient analysis (Backend::solve_transient): the network from rest (every capacitor
 // uncharged, every node at 0 V, as SPICE's `uic` with no initial conditions), driven by its
 // sources' waveforms (Element::waveform; a source without one keeps its DC value), which
-// must therefore all be 0 at t = 0.
+// must therefore all be 0 at t = 0; or, with TransientOptions::initial_voltages, from those
+// node voltages (the capacitors charged to them, as SPICE's `.ic` with `uic`), the sources
+// then free at t = 0 (a node a source fixes takes the source's value).
 // A lubricated contact that can break down (docs/model.md, "Bearing currents"): across the
 // film's capacitor an arc strikes when |v| reaches the threshold, burns with the voltage
 // V_arc through R_arc, i = (v − s·V_arc)/R_arc (s the sign of v at breakdown), and goes out
-// when |i| falls below I_ext, i.e. s·v below V_arc + R_arc·I_ext; the film then holds again
-// at once.
+// when |i| falls below I_ext, i.e. s·v below V_arc + R_arc·I_ext; the film then holds
+// whatever its voltage for the recovery time (0: at once), then breaks down again at the
+// threshold (at once if |v| is above it by then).
 struct BreakdownGap {
   std::string capacitor;             // the film's capacitor element: the gap is across it
   double threshold_voltage = 0.0;    // [V] > 0
   double arc_voltage = 0.0;          // [V] >= 0
   double arc_resistance = 0.1;       // [Ω] > 0
   double extinction_current = 0.01;  // [A] >= 0; V_arc + R_arc·I_ext < threshold
+  double recovery_time = 0.0;        // [s] >= 0 (native only: ngspice's switches have none)
   double extinction_voltage() const { return arc_voltage + arc_resistance * extinction_current; }
 };
 
@@ -90,6 +94,8 @@ struct TransientOptions {
   double relative_tolerance = 1e-8;
   double absolute_tolerance = 1e-12;  // [V] and [A]
   std::vector<BreakdownGap> gaps{};   // none: a linear network throughout
+  // By NodeId (node_count() values, ground's ignored): the state at t = 0; empty: from rest.
+  std::vector<double> initial_voltages{};
 };
 struct TransientSolution {
   std::vector<double> time;                        // [s]
@@ -125,6 +131,15 @@ class Backend {
   virtual TransientSolution solve_transient(const Network& network,
                                             const TransientOptions& options);
 };
+
+// --- interruption ---------------------------------------------------------------------
+
+// Asks a running solve to stop (async-signal-safe: for a SIGINT handler): an `ngspice -b`
+// child is killed at once and its solve throws BackendError("... interrupted"), instead of
+// waiting for it to finish or time out. It holds until clear_interrupt().
+void request_interrupt() noexcept;
+void clear_interrupt() noexcept;
+bool interrupt_requested() noexcept;
 
 // --- registry (LAMMPS style: a factory per name, instances built from a string) -------
 

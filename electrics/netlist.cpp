@@ -179,17 +179,46 @@ std::string write_netlist(const Network& network, const NetlistOptions& options)
   return text;
 }
 
+namespace {
+
+// The network with 1 A from b into a for an exported netlist: the network's own current
+// source from b into a when it has one (a bearing circuit carries its probe), so that the
+// netlist has one probe source, else a probe added (make_resistance_probe). Every other
+// source zeroed.
+ResistanceProbe netlist_probe(const Network& network, NodeId a, NodeId b, Analysis analysis) {
+  for (std::size_t k = 0; k < network.element_count(); ++k) {
+    const Element& e = network.element(k);
+    if (e.kind != ElementKind::current_source || e.plus != b || e.minus != a || a == b) continue;
+    ResistanceProbe probe{network, k, a, b, false};
+    for (std::size_t j = 0; j < probe.network.element_count(); ++j) {
+      const ElementKind kind = probe.network.element(j).kind;
+      if (kind == ElementKind::current_source || kind == ElementKind::voltage_source) {
+        probe.network.set_value(j, 0.0);
+        probe.network.set_ac(j, 0.0, 0.0);
+      }
+    }
+    probe.network.set_value(k, analysis == Analysis::dc ? 1.0 : 0.0);
+    probe.network.set_ac(k, analysis == Analysis::ac ? 1.0 : 0.0, 0.0);
+    probe.connected = find_floating(probe.network, analysis).connected(a, b);
+    return probe;
+  }
+  return make_resistance_probe(network, a, b, analysis);
+}
+
+}  // namespace
+
 std::string write_resistance_netlist(const Network& network, NodeId a, NodeId b,
                                      const std::string& title) {
-  ResistanceProbe probe = make_resistance_probe(network, a, b, Analysis::dc);
+  ResistanceProbe probe = netlist_probe(network, a, b, Analysis::dc);
   const std::string pair = network.node_name(a) + " and " + network.node_name(b);
   NetlistOptions options;
   options.title = title;
   if (!probe.connected) {
     // Without a path the probe's current would have nowhere to go: leave it at 0 A.
     probe.network.set_value(probe.source, 0.0);
-    options.control = {"echo \"resistance between " + one_line(pair) +
-                       ": infinite (no conducting path)\""};
+    options.control = {
+        "echo \"resistance between " + one_line(pair) + ": infinite (no conducting path)\"",
+        "quit"};
   } else {
     const SpiceNames names = spice_names(probe.network);
     auto voltage = [&](NodeId node) { return "v(" + names.nodes[node] + ")"; };
@@ -200,7 +229,9 @@ std::string write_resistance_netlist(const Network& network, NodeId a, NodeId b,
     }
     options.control = {"op", "option numdgt=15",
                        "echo \"resistance between " + one_line(pair) + ", in ohm:\"",
-                       "let resistance = " + expression, "print resistance"};
+                       "let resistance = " + expression, "print resistance",
+                       // `ngspice -b` exits 1 at the end of a .control block without it
+                       "quit"};
   }
   return write_netlist(
       with_floating_ties(probe.network, find_floating(probe.network, Analysis::dc)), options);
@@ -210,7 +241,7 @@ std::string write_impedance_netlist(const Network& network, NodeId a, NodeId b, 
                                     const std::string& title) {
   if (!std::isfinite(frequency_hz) || frequency_hz <= 0.0)
     throw std::invalid_argument("electrics: an impedance netlist needs a frequency > 0 Hz");
-  ResistanceProbe probe = make_resistance_probe(network, a, b, Analysis::ac);
+  ResistanceProbe probe = netlist_probe(network, a, b, Analysis::ac);
   const std::string pair = network.node_name(a) + " and " + network.node_name(b);
   NetlistOptions options;
   options.title = title;
@@ -218,8 +249,8 @@ std::string write_impedance_netlist(const Network& network, NodeId a, NodeId b, 
   options.cards.push_back(".option noopac");
   if (!probe.connected) {
     probe.network.set_ac(probe.source, 0.0, 0.0);
-    options.control = {"echo \"impedance between " + one_line(pair) +
-                       ": infinite (no conducting path)\""};
+    options.control = {
+        "echo \"impedance between " + one_line(pair) + ": infinite (no conducting path)\"", "quit"};
   } else {
     const SpiceNames names = spice_names(probe.network);
     auto voltage = [&](NodeId node) { return "v(" + names.nodes[node] + ")"; };
@@ -236,7 +267,8 @@ std::string write_impedance_netlist(const Network& network, NodeId a, NodeId b, 
                        "let z = " + expression,
                        "let z_magnitude = mag(z)",
                        "let z_phase_deg = 180/pi*ph(z)",
-                       "print z_magnitude z_phase_deg"};
+                       "print z_magnitude z_phase_deg",
+                       "quit"};
   }
   return write_netlist(
       with_floating_ties(probe.network, find_floating(probe.network, Analysis::ac)), options);

@@ -33,6 +33,7 @@ double seconds_since(Clock::time_point start) {
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) {
   g_signal.store(sig);
+  electrics::request_interrupt();  // a solve in an external process stops too
 }
 
 // Installs SIGINT/SIGTERM handlers for the run's lifetime: the loop then stops cleanly and
@@ -42,6 +43,7 @@ struct SignalGuard {
   }, old_term{};
   SignalGuard() {
     g_signal.store(0);
+    electrics::clear_interrupt();
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
@@ -131,6 +133,10 @@ class RunLoop {
       for (auto& summariser : summarisers_) summariser->on_sample(step, model_.time(), s);
       return true;
     } catch (const electrics::BackendError& e) {
+      if (g_signal.load() != 0) {  // the solve was stopped by the interruption itself
+        result_.status = "interrupted";
+        return false;
+      }
       result_.error = "electrical backend '" + e.backend() +
                       "' failed at t = " + std::to_string(model_.time()) + " s: " + e.what();
       result_.status = "failed";
@@ -236,7 +242,10 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
                              parts.initial_state,
                              recorder.file()};
   for (auto& s : summarisers) s->write(inputs, summary);
-  if (sampler) sampler->write_final_netlist(*parts.model);
+  // The network at the end, only where the run reached its duration (a watchdog stop, an
+  // interruption or a settled stop would give another time's).
+  if (sampler && result.status == "complete" && !result.settled)
+    sampler->write_final_netlist(*parts.model);
   const double steps = double(result.steps);
   summary["timing"] = {
       {"wall_s", seconds_since(wall_start)},
@@ -253,6 +262,8 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   outcome.status = result.status;
   outcome.error = result.error;
   outcome.exit_code = exit_code_of(result);
+  outcome.settled = result.settled;
+  outcome.end_time = parts.model->time();
   outcome.summary = std::move(summary);
   return outcome;
 }

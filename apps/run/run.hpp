@@ -36,8 +36,10 @@ enum ExitCode : int {
 
 struct RunOutcome {
   int exit_code = exit_ok;
-  std::string status;  // "complete", "interrupted", "failed"
-  std::string error;   // one line, when failed
+  std::string status;     // "complete", "interrupted", "failed"
+  std::string error;      // one line, when failed
+  bool settled = false;   // stopped early, settled (time.stop_when_settled)
+  double end_time = 0.0;  // [s] the model's time at the end
   nlohmann::json summary;
 };
 

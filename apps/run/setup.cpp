@@ -132,6 +132,12 @@ void read_drive(const Scene& scene, ElectricalPlan& el) {
   d.arc_resistance = scene.number("lubrication.arc_resistance");
   d.extinction_current = scene.number("lubrication.extinction_current");
   d.harmful_current_density = scene.number("lubrication.harmful_current_density");
+  d.recovery_time = scene.number("lubrication.recovery_time");
+  d.inherit_charge = scene.boolean("drive.inherit_charge");
+  if (d.recovery_time > 0.0 && el.backend.rfind("ngspice", 0) == 0)
+    throw SceneError(
+        "lubrication.recovery_time: ngspice's switches have no recovery time; use "
+        "electrical.backend = \"native\" (or recovery_time = 0)");
   // The arc must go out below any threshold it could strike at: with a floor, every
   // threshold is at least the floor (a film's own E_bd·h_min is checked by the solver).
   const double extinction = d.arc_voltage + d.arc_resistance * d.extinction_current;
@@ -599,11 +605,25 @@ void read_output(const Scene& scene, RunPlan& plan) {
   plan.output.flush_frames = int_key(scene, "output.flush_frames");
   plan.output.effective_law = scene.boolean("output.effective_law");
   plan.output.progress_interval = scene.number("output.progress_interval");
-  // A snapshot past the end cannot be taken: it is dropped (and said so), so that a shorter
-  // --set time.duration does not need the list edited too.
-  for (double t : scene.number_list("output.snapshots"))
-    (t <= plan.duration * (1.0 + 1e-12) ? plan.output.snapshots : plan.output.skipped_snapshots)
-        .push_back(t);
+  // A snapshot past the end cannot be taken: it is dropped, so that a shorter
+  // --set time.duration (or `netlist --at`) does not need the list edited too. It is said so
+  // only where the user chose the snapshots against the duration: the list given with --set,
+  // or a scene whose own duration cuts its own list.
+  auto overridden = [&](const std::string& key) {
+    for (const std::string& o : scene.overrides()) {
+      const std::string name = o.substr(0, o.find('='));
+      const auto first = name.find_first_not_of(" \t"), last = name.find_last_not_of(" \t");
+      if (first != std::string::npos && name.substr(first, last - first + 1) == key) return true;
+    }
+    return false;
+  };
+  const bool say_skipped = overridden("output.snapshots") || !overridden("time.duration");
+  for (double t : scene.number_list("output.snapshots")) {
+    if (t <= plan.duration * (1.0 + 1e-12))
+      plan.output.snapshots.push_back(t);
+    else if (say_skipped)
+      plan.output.skipped_snapshots.push_back(t);
+  }
 }
 
 }  // namespace

@@ -653,6 +653,16 @@ std::vector<KeySpec> make_keys() {
        "V_arc + R_arc·I_ext must stay below every threshold).",
        {},
        at_least(0)},
+      {"lubrication.recovery_time",
+       K::number,
+       "0.0",
+       "s",
+       "With drive.model = inverter: after an arc goes out its film holds, whatever its "
+       "voltage, for this long before it can break down again (the dielectric recovering; 0: at "
+       "once, so the discharge rate is an upper bound). 0 to 1e-3 s; the native backend only "
+       "(docs/model.md §14.3).",
+       {},
+       in_closed(0.0, 1e-3)},
       {"lubrication.harmful_current_density",
        K::number,
        "1e5",
@@ -670,7 +680,8 @@ std::vector<KeySpec> make_keys() {
        "three-phase sinusoidal PWM) divided onto the shaft by the motor's capacitances (motor.*), "
        "across the lubricated bearing, whose films break down and discharge (docs/model.md §14). "
        "At every drive.sample_stride-th electrical sample a transient of drive.periods switching "
-       "periods, from rest, on the network as sampled. Needs lubrication.model = film.",
+       "periods, from rest (or from the last window's end: drive.inherit_charge), on the "
+       "network as sampled. Needs lubrication.model = film.",
        {"none", "inverter"}},
       {"drive.dc_link_voltage",
        K::number,
@@ -728,6 +739,11 @@ std::vector<KeySpec> make_keys() {
        "A drive transient at every this-many-th electrical sample (the first one included).",
        {},
        in_closed(1, 1000000000)},
+      {"drive.inherit_charge", K::boolean, "false", "-",
+       "true: each drive window after the first goes on from the node voltages (the charges) "
+       "and the staircase where the last one ended, as one long drive seen on the networks of "
+       "successive samples; false: each window starts from rest, the drive switching on "
+       "(docs/model.md §14.5)."},
       {"drive.from", K::number, "-1.0", "s",
        "First sample time of a drive window; negative: electrical.statistics_from's (once the "
        "load and the speed are up)."},

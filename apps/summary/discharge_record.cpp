@@ -54,17 +54,23 @@ bool DischargeRecord::divider_held(const coupling::DriveSignal& signal) const {
 void DischargeRecord::solve_window(const coupling::BearingCircuit& circuit, double t) {
   const auto start = std::chrono::steady_clock::now();
   try {
-    coupling::DriveSignal signal = circuit.drive_transient(settings_);
-    if (!divider_held(signal)) {
-      // The films broke down within the first switching period: the divider is measured on
-      // one period with the films holding.
+    // The chain of windows restarts from rest after a failed one (last_end_ empty then).
+    std::optional<coupling::DriveState> previous;
+    if (settings_.inherit_charge) previous.swap(last_end_);
+    const coupling::DriveState* from = previous ? &*previous : nullptr;
+    coupling::DriveSignal signal = circuit.drive_transient(settings_, nullptr, from);
+    if (from || !divider_held(signal)) {
+      // The films broke down within the first switching period, or the window went on from
+      // the last one's charges: the divider is measured on one period from rest with the
+      // films holding.
       coupling::DriveSettings divider = settings_;
       divider.breakdown = false;
       divider.periods = 1;
       signal.measured_voltage_ratio = circuit.drive_transient(divider).measured_voltage_ratio;
     }
     solve_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    add_window(t, signal, circuit.contacts());
+    if (settings_.inherit_charge) last_end_ = signal.end;
+    add_window(t, signal, circuit.contacts(), from == nullptr);
   } catch (const std::exception& e) {
     solve_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     errors_.push_back("at t = " + std::to_string(t) + " s: " + e.what());
@@ -72,7 +78,8 @@ void DischargeRecord::solve_window(const coupling::BearingCircuit& circuit, doub
 }
 
 void DischargeRecord::add_window(double t, const coupling::DriveSignal& signal,
-                                 const std::vector<coupling::LubricatedContact>& contacts) {
+                                 const std::vector<coupling::LubricatedContact>& contacts,
+                                 bool from_rest) {
   if (time_.empty()) {
     time_ = signal.time;
     common_mode_ = signal.common_mode;  // the same staircase in every window
@@ -83,6 +90,7 @@ void DischargeRecord::add_window(double t, const coupling::DriveSignal& signal,
   bvr_measured_.push_back(signal.measured_voltage_ratio);
   critical_voltage_.push_back(signal.critical_voltage);
   window_discharges_.push_back(std::int64_t(signal.discharges.size()));
+  window_from_rest_.push_back(from_rest ? 1 : 0);
   const std::size_t n = 2 * std::size_t(balls_);
   for (std::size_t i = 0; i < n; ++i) {
     const bool has = i < contacts.size() && i < signal.thresholds.size();
@@ -95,7 +103,7 @@ void DischargeRecord::add_window(double t, const coupling::DriveSignal& signal,
   bearing_voltage_.insert(bearing_voltage_.end(), signal.bearing.begin(), signal.bearing.end());
   bearing_current_.insert(bearing_current_.end(), signal.bearing_current.begin(),
                           signal.bearing_current.end());
-  for (const coupling::DriveDischarge& d : signal.discharges) events_.push_back({t, d});
+  for (const coupling::DriveDischarge& d : signal.discharges) events_.push_back({t, from_rest, d});
 }
 
 void DischargeRecord::write(output::H5File& file) const {
@@ -107,6 +115,7 @@ void DischargeRecord::write(output::H5File& file) const {
   file.write_dataset(drive + "/bvr_closed_form", bvr_closed_, {w});
   file.write_dataset(drive + "/bvr_measured", bvr_measured_, {w});
   file.write_dataset(drive + "/discharges", window_discharges_, {w});
+  file.write_dataset(drive + "/from_rest", window_from_rest_, {w});
   file.write_dataset(drive + "/critical_voltage", critical_voltage_, {w});
   file.write_dataset(drive + "/threshold", threshold_, {w, z, 2});
   file.write_dataset(drive + "/contact_load", load_, {w, z, 2});
@@ -117,13 +126,16 @@ void DischargeRecord::write(output::H5File& file) const {
   file.write_dataset(drive + "/bearing_voltage", bearing_voltage_, {w, p});
   file.write_dataset(drive + "/bearing_current", bearing_current_, {w, p});
   file.set_attribute(drive, "meaning",
-                     "one inverter-drive transient per window (from rest, on the network as "
+                     "one inverter-drive transient per window (from rest where from_rest = 1, "
+                     "else going on from the last window's end; on the network as "
                      "sampled at window_time): time [s] within the window, common_mode and "
                      "bearing_voltage [V] (winding and inner ring), bearing_current [A] (mean "
                      "over each report interval), per contact (columns race 0 = outer, 1 = "
                      "inner) threshold [V], contact_load [N], entrainment_speed [m/s], "
                      "film_minimum [m]; NaN where a contact has no film");
   file.set_attribute(drive, "periods", std::int64_t(settings_.periods));
+  file.set_attribute(drive, "inherit_charge", std::int64_t(settings_.inherit_charge ? 1 : 0));
+  file.set_attribute(drive, "recovery_time_s", settings_.recovery_time);
   file.set_attribute(drive, "switching_frequency_hz", settings_.inverter.switching_frequency);
   const std::size_t n = events_.size();
   std::vector<double> window(n), time(n), run_time(n), duration(n), voltage(n), peak(n), charge(n),
@@ -172,7 +184,7 @@ json DischargeRecord::summary() const {
     charge.push_back(e.d.charge);
     peak.push_back(e.d.peak_current);
     density.push_back(e.d.current_density);
-    if (e.d.time >= T) ++after_switch_on;
+    if (e.d.time >= T || !e.from_rest) ++after_switch_on;
     if (e.d.current_density > settings_.harmful_current_density) ++harmful;
   }
   const double total_energy = std::accumulate(energy.begin(), energy.end(), 0.0);
@@ -186,7 +198,10 @@ json DischargeRecord::summary() const {
     }
   for (double v : bearing_voltage_) voltage = std::max(voltage, std::abs(v));
   for (double i : bearing_current_) current = std::max(current, std::abs(i));
-  const double steady = windows * (settings_.periods - 1) * T;
+  // The simulated time outside the windows' switch-on periods.
+  const double switch_ons =
+      double(std::accumulate(window_from_rest_.begin(), window_from_rest_.end(), std::int64_t(0)));
+  const double steady = (windows * settings_.periods - switch_ons) * T;
   json energy_json = spread(energy);
   if (!energy.empty()) {
     energy_json["total"] = total_energy;
@@ -234,7 +249,9 @@ json DischargeRecord::summary() const {
         {"threshold_floor_V", settings_.threshold_floor},
         {"arc_voltage_V", settings_.arc_voltage},
         {"arc_resistance_ohm", settings_.arc_resistance},
-        {"extinction_current_A", settings_.extinction_current}}},
+        {"extinction_current_A", settings_.extinction_current},
+        {"recovery_time_s", settings_.recovery_time},
+        {"inherit_charge", settings_.inherit_charge}}},
       {"solve_s", solve_s_},
       {"errors", errors_.size()}};
   if (!errors_.empty()) s["error"] = errors_.front();

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,7 @@ class DischargeRecord {
   void solve_window(const coupling::BearingCircuit& circuit, double t);
   // The same from a solved transient and the contacts it was solved on.
   void add_window(double t, const coupling::DriveSignal& signal,
-                  const std::vector<coupling::LubricatedContact>& contacts);
+                  const std::vector<coupling::LubricatedContact>& contacts, bool from_rest = true);
 
   std::size_t windows() const { return window_time_.size(); }
   // /observables/drive and /observables/discharges (nothing without windows).
@@ -47,7 +48,9 @@ class DischargeRecord {
   // Per window.
   std::vector<double> window_time_, bearing_capacitance_, bvr_closed_, bvr_measured_,
       critical_voltage_;
-  std::vector<std::int64_t> window_discharges_;
+  std::vector<std::int64_t> window_discharges_, window_from_rest_;
+  // drive.inherit_charge: where the last window ended (none after a failed window).
+  std::optional<coupling::DriveState> last_end_;
   // Per window, per contact 2·ball + race: NaN where no gap.
   std::vector<double> threshold_, load_, speed_, film_minimum_;
   // Per window, per report time (the same times in every window).
@@ -55,6 +58,7 @@ class DischargeRecord {
   // Per discharge.
   struct Event {
     double window_time;
+    bool from_rest;  // its window switched the drive on
     coupling::DriveDischarge d;
   };
   std::vector<Event> events_;

@@ -81,6 +81,22 @@ Waveform common_mode_voltage(const InverterDrive& drive, double stop) {
   return Waveform::pwl(std::move(corners), std::move(values));
 }
 
+Waveform continued_common_mode_voltage(const InverterDrive& drive, double elapsed, double stop) {
+  if (!(elapsed >= 0.0) || !std::isfinite(elapsed))
+    throw std::invalid_argument("common_mode_voltage: elapsed must be >= 0");
+  if (elapsed == 0.0) return common_mode_voltage(drive, stop);
+  const Waveform whole = common_mode_voltage(drive, elapsed + stop);
+  Element source{ElementKind::voltage_source, "V", 1, 0, 0.0, 0.0, 0.0, "", {}};
+  source.waveform = whole;
+  std::vector<double> times = {0.0}, values = {source_value_at(source, elapsed)};
+  for (std::size_t k = 0; k < whole.times.size(); ++k)
+    if (whole.times[k] > elapsed) {
+      times.push_back(whole.times[k] - elapsed);
+      values.push_back(whole.values[k]);
+    }
+  return Waveform::pwl(std::move(times), std::move(values));
+}
+
 void MotorCapacitances::validate() const {
   for (double c : {winding_rotor, winding_frame, rotor_frame})
     if (!(std::isfinite(c) && c > 0.0))

@@ -26,6 +26,9 @@ struct InverterDrive {
 // starts from rest: a ramp from 0 to −V_dc/2 over the first rise time (the drive switching
 // on), since a transient starts with every source at 0.
 Waveform common_mode_voltage(const InverterDrive& drive, double stop);
+// The same staircase from `elapsed` s after the drive switched on to elapsed + stop, shifted
+// to start at t = 0 (a drive that goes on: its value at 0 is where it was at `elapsed`).
+Waveform continued_common_mode_voltage(const InverterDrive& drive, double elapsed, double stop);
 
 // The motor's stray capacitances around its bearings: winding–rotor, winding–frame and
 // rotor–frame [F] (the classical capacitive divider).

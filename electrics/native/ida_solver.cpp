@@ -29,6 +29,8 @@ class Ida {
     check(y_ && yp_ && id_, "N_VNew_Serial");
     N_VConst(0.0, y_);
     N_VConst(0.0, yp_);
+    if (!dae.initial_state.empty())
+      std::copy(dae.initial_state.begin(), dae.initial_state.end(), N_VGetArrayPointer(y_));
     if (!dae.initial_slope.empty())
       std::copy(dae.initial_slope.begin(), dae.initial_slope.end(), N_VGetArrayPointer(yp_));
     // Differential unknowns: 1; algebraic: 0 (LinearDae::algebraic).
@@ -77,6 +79,10 @@ class Ida {
   Ida& operator=(const Ida&) = delete;
 
   void stop_at(double t) { check(IDASetStopTime(ida_, t), "IDASetStopTime"); }
+  void state(std::vector<double>& x) const {
+    const double* y = N_VGetArrayPointer(y_);
+    x.assign(y, y + dae_.size);
+  }
 
   // Advances to `t` (interpolating when IDA stepped past it) and copies x(t) out.
   void solve_to(double t, std::vector<double>& x) {
@@ -287,10 +293,13 @@ std::vector<std::vector<double>> integrate_linear_dae(const LinearDae& dae,
     throw std::invalid_argument("integrate_linear_dae: C and G must be size × size, b given");
   if (times.empty() || times[0] != 0.0 || !std::is_sorted(times.begin(), times.end()))
     throw std::invalid_argument("integrate_linear_dae: the times must rise from 0");
+  const bool from_rest = dae.initial_state.empty();
+  if (!from_rest && dae.initial_state.size() != n)
+    throw std::invalid_argument("integrate_linear_dae: the initial state must have size values");
   std::vector<double> b(n);
   dae.source(0.0, b);
   for (double v : b)
-    if (v != 0.0)
+    if (v != 0.0 && from_rest)
       throw std::invalid_argument(
           "integrate_linear_dae: the sources must be 0 at t = 0 (the system starts from rest)");
   std::vector<std::vector<double>> out;
@@ -302,6 +311,7 @@ std::vector<std::vector<double>> integrate_linear_dae(const LinearDae& dae,
   }
   Ida ida(dae, options);
   ida.consistent_start(times.size() > 1 ? times[1] : 1.0);
+  if (!from_rest) ida.state(out.front());  // the algebraic unknowns made consistent
   if (options.switching) return integrate_switched(ida, times, options, std::move(out));
   std::vector<double> x;
   auto breakpoint = options.breakpoints.begin();

@@ -31,6 +31,8 @@ struct LinearDae {
   // sets slope[j] for the algebraic unknowns it knows (the sources' right-hand slopes), and
   // leaves the others NaN. Empty: IDA's own slopes are kept.
   std::function<void(double t, std::span<double> slope)> algebraic_slopes;
+  // x(0) (the algebraic unknowns among it are made consistent); empty: 0, from rest.
+  std::vector<double> initial_state;
 };
 
 // Elements that switch when the state crosses a threshold (a film that breaks down, an arc
@@ -62,9 +64,9 @@ class DaeError : public std::runtime_error {
 };
 
 // x(t) at every time of `times` (ascending, times[0] = 0), from rest: x(0) = 0, which is
-// consistent only when b(0) = 0 (checked); x'(0) from LinearDae::initial_slope and IDACalcIC. Dense
-// matrices and a dense linear solver: for networks of up to a few hundred unknowns, like the
-// bearing's. Returns one row per time.
+// consistent only when b(0) = 0 (checked); or from LinearDae::initial_state; x'(0) from
+// LinearDae::initial_slope and IDACalcIC. Dense matrices and a dense linear solver: for networks of
+// up to a few hundred unknowns, like the bearing's. Returns one row per time.
 std::vector<std::vector<double>> integrate_linear_dae(const LinearDae& dae,
                                                       std::span<const double> times,
                                                       const DaeOptions& options);

@@ -15,10 +15,11 @@ namespace bearingsim::electrics::detail {
 namespace {
 
 // The breakdown gaps of a transient (BreakdownGap) as switching elements of the DAE: each gap
-// is open (two roots: v = ±threshold) or burning with the sign s of its breakdown (one root:
-// s·v = the extinction voltage). A burning arc stamps 1/R_arc between its nodes into G and
-// its burning voltage into b; its charge and energy are integrated over IDA's internal steps
-// by the trapezoid rule.
+// is open (two roots: v = ±threshold), burning with the sign s of its breakdown (one root:
+// s·v = the extinction voltage) or recovering after an arc (one root: t = the end of its
+// recovery time, where it opens, or breaks down at once if |v| is above the threshold). A burning
+// arc stamps 1/R_arc between its nodes into G and its burning voltage into b; its charge and energy
+// are integrated over IDA's internal steps by the trapezoid rule.
 class GapSwitching {
  public:
   GapSwitching(const Network& network, const std::vector<BreakdownGap>& gaps, LinearDae& dae)
@@ -27,18 +28,19 @@ class GapSwitching {
       const Element& c = network.element(network.element_index(gap.capacitor));
       const bool ok = c.kind == ElementKind::capacitor && gap.threshold_voltage > 0.0 &&
                       gap.arc_resistance > 0.0 && gap.arc_voltage >= 0.0 &&
-                      gap.extinction_current >= 0.0 &&
+                      gap.extinction_current >= 0.0 && gap.recovery_time >= 0.0 &&
+                      std::isfinite(gap.recovery_time) &&
                       gap.extinction_voltage() < gap.threshold_voltage;
       if (!ok)
         throw std::invalid_argument(
             "electrics: breakdown gap '" + gap.capacitor +
-            "' must sit on a capacitor, with threshold > 0, R_arc > 0, V_arc >= 0, I_ext >= 0 "
-            "and V_arc + R_arc·I_ext below the threshold");
+            "' must sit on a capacitor, with threshold > 0, R_arc > 0, V_arc >= 0, I_ext >= 0, "
+            "a finite recovery time >= 0 and V_arc + R_arc·I_ext below the threshold");
       state_.push_back({c.plus, c.minus});
     }
     switching_.roots = 2 * gaps.size();
-    switching_.root_functions = [this](double, std::span<const double> x, std::span<double> g) {
-      roots(x, g);
+    switching_.root_functions = [this](double t, std::span<const double> x, std::span<double> g) {
+      roots(t, x, g);
     };
     switching_.on_root = [this](double t, std::span<const double> x, std::span<const int> found) {
       return switch_gaps(t, x, found);
@@ -75,7 +77,9 @@ class GapSwitching {
  private:
   struct Gap {
     NodeId a, b;
-    int sign = 0;  // 0: open; ±1: burning, with the sign of v at breakdown
+    int sign = 0;             // 0: open; ±1: burning, with the sign of v at breakdown
+    bool recovering = false;  // open, but held whatever its voltage until held_until
+    double held_until = 0.0;
     Discharge event{};
     double last_t = 0.0, last_power = 0.0, last_current = 0.0;
   };
@@ -87,10 +91,13 @@ class GapSwitching {
     return (v - state_[k].sign * gaps_[k].arc_voltage) / gaps_[k].arc_resistance;
   }
 
-  void roots(std::span<const double> x, std::span<double> g) const {
+  void roots(double t, std::span<const double> x, std::span<double> g) const {
     for (std::size_t k = 0; k < gaps_.size(); ++k) {
       const double v = voltage(state_[k], x);
-      if (state_[k].sign == 0) {
+      if (state_[k].recovering) {
+        g[2 * k] = t - state_[k].held_until;
+        g[2 * k + 1] = 1.0;
+      } else if (state_[k].sign == 0) {
         g[2 * k] = v - gaps_[k].threshold_voltage;
         g[2 * k + 1] = -v - gaps_[k].threshold_voltage;
       } else {
@@ -121,6 +128,13 @@ class GapSwitching {
       if (!found[2 * k] && !found[2 * k + 1]) continue;
       Gap& g = state_[k];
       const double v = voltage(g, x);
+      if (g.recovering) {
+        // Recovered: open again, and struck at once where the film is already above its
+        // threshold (the root functions change either way: IDA restarts).
+        g.recovering = false;
+        changed = true;
+        if (std::abs(v) < gaps_[k].threshold_voltage) continue;
+      }
       if (g.sign == 0) {
         g.sign = v >= 0.0 ? 1 : -1;
         g.event = Discharge{k, t, t, std::abs(v), 0.0, 0.0, 0.0};
@@ -135,6 +149,10 @@ class GapSwitching {
         discharges_.push_back(g.event);
         g.sign = 0;
         --burning_;
+        if (gaps_[k].recovery_time > 0.0) {
+          g.recovering = true;
+          g.held_until = t + gaps_[k].recovery_time;
+        }
       }
       changed = true;
     }
@@ -178,11 +196,14 @@ TransientSolution native_transient(const Network& network, const TransientOption
   std::vector<std::size_t> branch(elements.size(), 0);
   std::size_t unknowns = n - 1;
   std::vector<double> breakpoints;
+  const bool from_rest = options.initial_voltages.empty();
+  if (!from_rest && options.initial_voltages.size() != n)
+    throw std::invalid_argument("electrics: initial_voltages must have one value per node");
   for (std::size_t k = 0; k < elements.size(); ++k) {
     const Element& e = elements[k];
     if (e.kind == ElementKind::voltage_source) branch[k] = unknowns++;
     if (e.kind == ElementKind::voltage_source || e.kind == ElementKind::current_source) {
-      if (source_value_at(e, 0.0) != 0.0)
+      if (from_rest && source_value_at(e, 0.0) != 0.0)
         throw std::invalid_argument(
             "electrics: a transient starts from rest, so every source "
             "must be 0 at t = 0; '" +
@@ -273,6 +294,14 @@ TransientSolution native_transient(const Network& network, const TransientOption
       }
     }
   };
+  if (!from_rest) {
+    dae.initial_state.assign(unknowns, 0.0);
+    for (NodeId node = 1; node < n; ++node) {
+      if (!std::isfinite(options.initial_voltages[node]))
+        throw std::invalid_argument("electrics: initial_voltages must be finite");
+      dae.initial_state[node - 1] = options.initial_voltages[node];
+    }
+  }
   DaeOptions dae_options;
   dae_options.relative_tolerance = options.relative_tolerance;
   dae_options.absolute_tolerance = options.absolute_tolerance;

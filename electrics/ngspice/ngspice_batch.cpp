@@ -108,6 +108,11 @@ ProcessResult run_process(const std::vector<std::string>& argv, const fs::path& 
     const pid_t done = ::waitpid(pid, &status, WNOHANG);
     if (done == pid) break;
     if (done < 0 && errno != EINTR) fail("waitpid failed: " + std::string(std::strerror(errno)));
+    if (interrupt_requested()) {  // SIGINT: not a moment longer
+      ::kill(-pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      fail("interrupted: ngspice was stopped");
+    }
     if (std::chrono::steady_clock::now() > deadline) {
       ::kill(-pid, SIGKILL);
       ::waitpid(pid, &status, 0);

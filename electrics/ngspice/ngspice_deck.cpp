@@ -72,8 +72,12 @@ std::vector<std::string> Deck::netlist_lines() const {
 
 Deck make_transient_deck(const Network& network, const TransientOptions& options) {
   transient_times(options);  // validates
+  const bool from_rest = options.initial_voltages.empty();
+  if (!from_rest && options.initial_voltages.size() != network.node_count())
+    throw std::invalid_argument("electrics: initial_voltages must have one value per node");
   for (const Element& e : network.elements())
-    if ((e.kind == ElementKind::voltage_source || e.kind == ElementKind::current_source) &&
+    if (from_rest &&
+        (e.kind == ElementKind::voltage_source || e.kind == ElementKind::current_source) &&
         source_value_at(e, 0.0) != 0.0)
       throw std::invalid_argument(
           "electrics: a transient starts from rest, so every source "
@@ -97,6 +101,16 @@ Deck make_transient_deck(const Network& network, const TransientOptions& options
                       " abstol=" + spice_number(options.absolute_tolerance) + " vntol=" +
                       spice_number(options.absolute_tolerance) + " chgtol=1e-22 trtol=1"};
   add_breakdown_gaps(deck, network, options.gaps);
+  // The state at t = 0, which `uic` takes as it is; the sources' DC values their values then
+  // (ngspice reads a DC value that is not the waveform's at 0 as an error of the deck).
+  for (std::size_t k = 0; !from_rest && k < network.element_count(); ++k) {
+    const Element& e = network.element(k);
+    if (e.kind == ElementKind::voltage_source || e.kind == ElementKind::current_source)
+      deck.tied.set_value(k, source_value_at(e, 0.0));
+  }
+  for (NodeId node = 1; !from_rest && node < network.node_count(); ++node)
+    deck.extra_cards.push_back(".ic v(" + deck.names.nodes[node] +
+                               ")=" + spice_number(options.initial_voltages[node]));
   return deck;
 }
 
@@ -112,6 +126,11 @@ constexpr double kSwitchOffOhms = 1e15;
 void add_breakdown_gaps(Deck& deck, const Network& network, const std::vector<BreakdownGap>& gaps) {
   for (std::size_t k = 0; k < gaps.size(); ++k) {
     const BreakdownGap& gap = gaps[k];
+    if (gap.recovery_time != 0.0)
+      throw std::invalid_argument(
+          "electrics: ngspice's switches have no recovery time (breakdown "
+          "gap '" +
+          gap.capacitor + "'): use the native backend");
     const Element& c = network.element(network.element_index(gap.capacitor));
     if (c.kind != ElementKind::capacitor)
       throw std::invalid_argument("electrics: breakdown gap '" + gap.capacitor +
@@ -214,9 +233,10 @@ std::string transient_command(const TransientOptions& options) {
 namespace {
 
 // ngspice's own time points onto the report times, linearly, as its `interp` option does.
+// `at_zero`: the values at t = 0, before ngspice's first point (0 where not named).
 std::map<std::string, std::vector<double>> at_report_times(
     const std::map<std::string, std::vector<double>>& raw, const std::vector<double>& report,
-    const std::string& backend) {
+    const std::map<std::string, double>& at_zero, const std::string& backend) {
   const auto time_vector = raw.find("time");
   if (time_vector == raw.end()) throw BackendError(backend, "ngspice returned no vector time");
   const std::vector<double>& t = time_vector->second;
@@ -225,7 +245,7 @@ std::map<std::string, std::vector<double>> at_report_times(
     throw BackendError(backend, "ngspice's time points do not cover the transient");
   std::vector<std::size_t> segment(report.size());
   std::vector<double> weight(report.size());
-  // ngspice's points start at its first step: before it, at t = 0, everything is at rest.
+  // ngspice's points start at its first step: before it, at t = 0, the state is at_zero.
   const bool from_rest = t.front() > 0.0;
   for (std::size_t k = 0; k < report.size(); ++k) {
     if (from_rest && report[k] < t.front()) {
@@ -247,10 +267,12 @@ std::map<std::string, std::vector<double>> at_report_times(
                                       " time points");
     std::vector<double>& v = out[name];
     v.resize(report.size());
+    const auto zero = at_zero.find(name);
+    const double v0 = zero != at_zero.end() ? zero->second : 0.0;
     for (std::size_t k = 0; k < report.size(); ++k) {
       const std::size_t j = segment[k];
-      v[k] =
-          j == 0 ? weight[k] * values[0] : values[j - 1] + weight[k] * (values[j] - values[j - 1]);
+      v[k] = j == 0 ? v0 + weight[k] * (values[0] - v0)
+                    : values[j - 1] + weight[k] * (values[j] - values[j - 1]);
     }
   }
   out["time"] = report;
@@ -269,7 +291,10 @@ TransientSolution transient_solution(const Network& network, const Deck& deck,
       if (!std::isfinite(v)) throw BackendError(backend, "ngspice returned a non-finite " + name);
   if (!options.gaps.empty())
     solution.discharges = gap_discharges(network, deck, raw, options.gaps, backend);
-  const auto vectors = at_report_times(raw, solution.time, backend);
+  std::map<std::string, double> at_zero;
+  for (NodeId node = 1; node < options.initial_voltages.size(); ++node)
+    at_zero["v(" + deck.names.nodes[node] + ")"] = options.initial_voltages[node];
+  const auto vectors = at_report_times(raw, solution.time, at_zero, backend);
   solution.node_voltages.assign(solution.time.size(),
                                 std::vector<double>(network.node_count(), 0.0));
   for (NodeId node = 1; node < network.node_count(); ++node) {

@@ -6,12 +6,14 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include "cli_helpers.hpp"
@@ -188,6 +190,94 @@ TEST(Cli, NetlistCommandWritesTheNetworkAtAnInstant) {
   EXPECT_NE(text.find(".control"), std::string::npos);
   EXPECT_NE(text.find("ball 0"), std::string::npos);  // comments name each ball
   EXPECT_NE(text.find(".end"), std::string::npos);
+  // One probe source (the circuit's own), and `ngspice -b` runs it to exit 0, printing R.
+  std::istringstream lines(text);
+  int current_sources = 0;
+  for (std::string line; std::getline(lines, line);)
+    current_sources += !line.empty() && line[0] == 'i';
+  EXPECT_EQ(current_sources, 1) << text;
+  const std::string printed = run_capture("ngspice -b " + (out / "bearing.cir").string() +
+                                          " 2>/dev/null; echo \"exit=$?\"");
+  EXPECT_NE(printed.find("exit=0"), std::string::npos) << printed;
+  const auto at = printed.find("resistance = ");
+  ASSERT_NE(at, std::string::npos) << printed;
+  EXPECT_GT(std::stod(printed.substr(at + 13)), 0.0);
+}
+
+// A run that stops before --at (here settled, time.stop_when_settled) gives no netlist of
+// another time: one line, exit 2, no file.
+TEST(Cli, NetlistPastWhereTheRunStoppedIsRefused) {
+  const fs::path out = fresh_dir("netlist_settled");
+  fs::create_directories(out);
+  const CliResult r =
+      cli("netlist --at 0.05 --out " + (out / "bearing.cir").string() +
+          " --quiet --set rings.particles=3000 --set time.dt=2e-8"
+          " --set time.stop_when_settled=true --set time.initial_state=equilibrium");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("--at"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "bearing.cir"));
+}
+
+// Snapshots past a duration shortened with --set are dropped without a word (the user chose
+// the duration, not the scene's list); a list given with --set past the end is said so.
+TEST(Cli, SnapshotWarningsOnlyForSnapshotsTheUserSet) {
+  const std::string quick =
+      " --set rings.particles=3000 --set time.duration=2e-5 --set time.dt=2e-8";
+  const fs::path a = fresh_dir("snap_default"), b = fresh_dir("snap_set");
+  const CliResult shortened = cli("run" + quick + " --out " + a.string());
+  ASSERT_EQ(shortened.code, 0) << shortened.err;
+  EXPECT_EQ(shortened.err.find("output.snapshots"), std::string::npos) << shortened.err;
+  const CliResult asked = cli("run" + quick + " --set output.snapshots=[1.0] --out " + b.string());
+  ASSERT_EQ(asked.code, 0) << asked.err;
+  EXPECT_NE(asked.err.find("output.snapshots: 1 s lies past time.duration"), std::string::npos)
+      << asked.err;
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+// SIGINT while `ngspice -b` hangs: the child is killed at once and the run ends interrupted
+// (exit 130, status "interrupted"), not after ngspice's 30 s timeout.
+TEST(Cli, InterruptWhileNgspiceBatchHangsEndsAtOnce) {
+  const fs::path out = fresh_dir("hung_ngspice");
+  const fs::path bin = out.string() + "_bin";
+  fs::create_directories(bin);
+  const fs::path pid_file = bin / "pid";
+  {
+    std::ofstream script(bin / "ngspice");
+    script << "#!/bin/sh\necho $$ > " << pid_file.string() << "\nexec sleep 600\n";
+  }
+  fs::permissions(bin / "ngspice", fs::perms::owner_all);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stderr);
+    ::setenv("PATH", (bin.string() + ":/usr/bin:/bin").c_str(), 1);
+    const std::string out_text = out.string();
+    ::execl(BEARINGSIM_CLI, BEARINGSIM_CLI, "run", "--quiet", "--set", "rings.particles=3000",
+            "--set", "time.dt=2e-8", "--set", "time.duration=0.0006", "--electrical",
+            "ngspice-batch", "--out", out_text.c_str(), nullptr);
+    ::_exit(127);
+  }
+  for (int i = 0; i < 2400 && !fs::exists(pid_file); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  ASSERT_TRUE(fs::exists(pid_file)) << "ngspice was never called";
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the child is sleeping
+  pid_t child = 0;
+  std::ifstream(pid_file) >> child;
+  const auto sent = std::chrono::steady_clock::now();
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_LT(waited, 10.0);  // ngspice's own timeout is 30 s
+  EXPECT_NE(::kill(child, 0), 0) << "the hung ngspice " << child << " is still alive";
+  std::ifstream in(out / "summary.json");
+  EXPECT_EQ(json::parse(in)["status"], "interrupted");
+  fs::remove_all(bin);
+  fs::remove_all(out);
 }
 
 TEST(Cli, MissingBackendIsBadInputNamingIt) {

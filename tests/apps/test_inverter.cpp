@@ -238,3 +238,49 @@ TEST(InverterScene, NgspiceAndNativeDriveTransientsAgreeOnTheDischarges) {
       time_n.size(), worst_time, worst_charge);
   for (const fs::path& f : folders) fs::remove_all(f);
 }
+
+// drive.inherit_charge: each window after the first goes on from the last one's end — the
+// bearing's voltage at its start is the voltage the last window left (the rotor's charge),
+// the first window alone starts from rest. lubrication.recovery_time: fewer discharges (a
+// film recovers before it can break down again), and refused with ngspice (no such state).
+TEST(InverterScene, WindowsGoOnFromTheLastOnesChargeAndFilmsRecover) {
+  const std::string reduced =
+      "run --quiet " + kInverter +
+      " --set rings.particles=3000 --set time.dt=2e-8 --set time.duration=1.7e-3"
+      " --set drive.periods=2 ";
+  const fs::path out = fresh_dir("inverter_inherit");
+  CliResult r = cli(reduced + "--set drive.inherit_charge=true --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  {
+    const auto f = bearingsim::output::H5File::open_read_only(out / "results.h5");
+    const auto from_rest = f.read_int64_dataset("/observables/drive/from_rest").values;
+    ASSERT_EQ(from_rest, (std::vector<std::int64_t>{1, 0}));
+    const auto v = f.read_double_dataset("/observables/drive/bearing_voltage").values;
+    const std::size_t p = v.size() / 2;
+    EXPECT_NEAR(v[p], v[p - 1], 1e-9 * std::max(1.0, std::abs(v[p - 1])));
+    EXPECT_NE(v[p - 1], 0.0);
+  }
+  std::ifstream in(out / "summary.json");
+  const json inherited = json::parse(in)["discharges"];
+  EXPECT_EQ(inherited["errors"], 0);
+  EXPECT_EQ(inherited["drive"]["inherit_charge"], true);
+  const fs::path quick = fresh_dir("inverter_recovery_0"), slow = fresh_dir("inverter_recovery");
+  ASSERT_EQ(cli(reduced + "--out " + quick.string()).code, 0);
+  r = cli(reduced + "--set lubrication.recovery_time=5e-5 --out " + slow.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream qin(quick / "summary.json"), sin(slow / "summary.json");
+  const json q = json::parse(qin)["discharges"], s = json::parse(sin)["discharges"];
+  EXPECT_EQ(s["errors"], 0);
+  EXPECT_GT(q["count"].get<int>(), 0);
+  EXPECT_LT(s["count"].get<int>(), q["count"].get<int>());
+  std::printf("recovery 0: %d discharges; 50 us: %d\n", q["count"].get<int>(),
+              s["count"].get<int>());
+  const fs::path refused = fresh_dir("inverter_recovery_ngspice");
+  r = cli(reduced + "--set lubrication.recovery_time=5e-5 --electrical ngspice --out " +
+          refused.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("lubrication.recovery_time"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(refused / "summary.json"));
+  for (const fs::path& f : {out, quick, slow, refused}) fs::remove_all(f);
+}

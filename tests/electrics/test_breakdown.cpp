@@ -183,3 +183,48 @@ TEST(Breakdown, NgspiceInProcessForgetsTheTransientBefore) {
 }
 
 }  // namespace bearingsim::electrics
+
+namespace bearingsim::electrics {
+
+// A recovery time longer than the film takes to climb back to its threshold: every discharge
+// after the first starts exactly when the last one's recovery ends (the film is above its
+// threshold by then), t_k = end_(k−1) + t_rec. One shorter than the climb changes nothing.
+TEST(Breakdown, AFilmThatRecoversSlowlyBreaksDownWhenItsRecoveryEnds) {
+  const RampedContact contact;
+  const double stop = 20e-6;
+  TransientOptions options{.stop_time = stop, .step = 1e-8};
+  options.gaps = {contact.gap()};
+  const TransientSolution instant =
+      make_backend("native")->solve_transient(contact.network(stop), options);
+  ASSERT_GE(instant.discharges.size(), 3u);
+  // The times the film takes to climb back (they shorten as the ramp rises).
+  double longest = 0.0, shortest = stop;
+  for (std::size_t k = 1; k < instant.discharges.size(); ++k) {
+    const double climb = instant.discharges[k].start - instant.discharges[k - 1].end;
+    longest = std::max(longest, climb);
+    shortest = std::min(shortest, climb);
+  }
+  const double climb = longest;
+  options.gaps[0].recovery_time = 2.0 * climb;
+  const TransientSolution slow =
+      make_backend("native")->solve_transient(contact.network(stop), options);
+  ASSERT_GE(slow.discharges.size(), 2u);
+  EXPECT_NEAR(slow.discharges[0].start, instant.discharges[0].start, 1e-12);
+  for (std::size_t k = 1; k < slow.discharges.size(); ++k) {
+    EXPECT_NEAR(slow.discharges[k].start, slow.discharges[k - 1].end + 2.0 * climb, 1e-12) << k;
+    EXPECT_GT(slow.discharges[k].voltage, contact.threshold) << k;  // held above it
+  }
+  EXPECT_LT(slow.discharges.size(), instant.discharges.size());
+  options.gaps[0].recovery_time = 0.5 * shortest;
+  const TransientSolution quick =
+      make_backend("native")->solve_transient(contact.network(stop), options);
+  ASSERT_EQ(quick.discharges.size(), instant.discharges.size());
+  for (std::size_t k = 0; k < quick.discharges.size(); ++k)
+    EXPECT_NEAR(quick.discharges[k].start, instant.discharges[k].start, 1e-10) << k;
+  // ngspice's switches have none: refused rather than ignored.
+  options.gaps[0].recovery_time = 1e-6;
+  EXPECT_THROW(make_backend("ngspice")->solve_transient(contact.network(stop), options),
+               std::invalid_argument);
+}
+
+}  // namespace bearingsim::electrics

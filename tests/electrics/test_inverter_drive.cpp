@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "electrics/backend.hpp"
 #include "electrics/drive/common_mode.hpp"
@@ -128,6 +129,78 @@ TEST(InverterDrive, PiecewiseLinearSourcesReadTheSameInANetlist) {
   bool continued = false;
   for (const std::string& line : netlist_lines(net)) continued |= line.rfind("+ ", 0) == 0;
   EXPECT_TRUE(continued);  // six corners: a continuation line
+}
+
+}  // namespace bearingsim::electrics
+
+namespace bearingsim::electrics {
+
+// A capacitor charged to V0 and left to itself through R: v = V0·e^(−t/τ) (the transient from
+// initial node voltages), natively and in ngspice (`.ic` with `uic`).
+TEST(InverterDrive, AChargedCapacitorDischargesFromItsInitialVoltage) {
+  const double R = 1e3, C = 1e-9, tau = R * C, v0 = 3.0;
+  Network net;
+  net.add_resistor("R1", "cap", "0", R);
+  net.add_capacitor("C1", "cap", "0", C);
+  TransientOptions options{.stop_time = 5 * tau, .step = tau / 50};
+  options.initial_voltages = {0.0, v0};
+  for (const char* backend : {"native", "ngspice"}) {
+    const TransientSolution s = make_backend(backend)->solve_transient(net, options);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < s.time.size(); ++k)
+      worst = std::max(worst, std::abs(s.voltage(k, 1) - v0 * std::exp(-s.time[k] / tau)));
+    EXPECT_LT(worst, 1e-6 * v0) << backend;
+  }
+}
+
+// The drive in two windows, the second going on from the first's end (its node voltages and
+// the staircase from where it was): the second is the long window's second half, natively
+// and in ngspice; the continued staircase is the long one's, corner for corner.
+TEST(InverterDrive, AWindowGoingOnFromTheLastOnesEndIsOneLongWindow) {
+  InverterDrive drive;
+  const double period = 1.0 / drive.switching_frequency, half = 3 * period;
+  const Waveform whole = common_mode_voltage(drive, 2 * half);
+  const Waveform second = continued_common_mode_voltage(drive, half, half);
+  Element a{ElementKind::voltage_source, "V", 1, 0, 0.0, 0.0, 0.0, "", {}};
+  Element b = a;
+  a.waveform = whole;
+  b.waveform = second;
+  for (double t = 0.0; t <= half; t += period / 997)
+    EXPECT_NEAR(source_value_at(b, t), source_value_at(a, half + t), 1e-9 * 540.0) << t;
+  // The motor's divider with a leaky bearing (R·C = 20 µs, a fifth of a period), so that the
+  // first window ends far from the capacitive divider's state.
+  auto motor_network = [](const Waveform& w) {
+    Network net;
+    add_motor(net, MotorCapacitances{}, w, "winding", "rotor");
+    net.add_capacitor("Cb", "rotor", "0", 200e-12, "bearing");
+    net.add_resistor("Rb", "rotor", "0", 1e5, "bearing film");
+    return net;
+  };
+  const Network long_net = motor_network(whole);
+  const Network first_net = motor_network(common_mode_voltage(drive, half));
+  const Network second_net = motor_network(second);
+  const double step = period / 200;
+  for (const char* backend : {"native", "ngspice"}) {
+    auto solver = make_backend(backend);
+    const TransientSolution all =
+        solver->solve_transient(long_net, {.stop_time = 2 * half, .step = step});
+    const TransientSolution first =
+        solver->solve_transient(first_net, {.stop_time = half, .step = step});
+    TransientOptions going_on{.stop_time = half, .step = step};
+    going_on.initial_voltages = first.node_voltages.back();
+    const TransientSolution then = solver->solve_transient(second_net, going_on);
+    const NodeId rotor = long_net.node("rotor");
+    ASSERT_EQ(then.time.size() + first.time.size() - 1, all.time.size());
+    double worst = 0.0, scale = 0.0;
+    for (std::size_t k = 0; k < then.time.size(); ++k) {
+      const std::size_t j = first.time.size() - 1 + k;
+      worst = std::max(worst, std::abs(then.voltage(k, rotor) - all.voltage(j, rotor)));
+      scale = std::max(scale, std::abs(all.voltage(j, rotor)));
+    }
+    EXPECT_LT(worst, 1e-6 * scale) << backend;
+    std::printf("%s: the continued window within %.3g of the long one (of %.3g V)\n", backend,
+                worst / scale, scale);
+  }
 }
 
 }  // namespace bearingsim::electrics
