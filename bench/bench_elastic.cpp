@@ -4,12 +4,19 @@
 // 6208 with 26,100 ring particles and a 1.7 mm housing (36,100 particles in all).
 //
 //   cmake --build build --target bench_elastic
-//   build/bin/bench_elastic [steps] [ring_particles] [threads]
+//   build/bin/bench_elastic [steps] [ring_particles] [threads] [dt] [bond_damping_ratio]
+//
+// The paper's dynamic scene (data/scenes/6208_elastic_dynamic.toml) damps its bonds
+// (ζ = 0.05): give 1e-8 0.05 to time that kernel.
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <numbers>
+#include <span>
 #include <string>
 
 #include "mechanics/bearing/elastic_bearing.hpp"
@@ -23,6 +30,7 @@ int main(int argc, char** argv) {
   const int ring_particles = argc > 2 ? std::atoi(argv[2]) : 26100;
   const int threads = argc > 3 ? std::atoi(argv[3]) : 0;
   const double dt = argc > 4 ? std::atof(argv[4]) : 1e-8;
+  const double zeta = argc > 5 ? std::atof(argv[5]) : 0.0;
   constexpr double pi = std::numbers::pi;
   const BearingGeometry g;
   const double housing = 0.0017;
@@ -57,6 +65,7 @@ int main(int argc, char** argv) {
   c.base.drive.speed_ramp = 1e-4;  // from rest: a sudden 500 rad/s would be a shock
   c.elastic.housing_thickness = housing;
   c.elastic.threads = threads;
+  c.elastic.bond_damping_ratio = zeta;
   ElasticBearing bearing(c, po, pi_);
   const double particles = double(bearing.solid().size());
   std::printf("%.0f particles, %zu bonds, %zu clamped, %zu on the shaft, critical step %.3g s\n",
@@ -68,19 +77,42 @@ int main(int argc, char** argv) {
   VerletIntegrator verlet;
   verlet.init(bearing, dt);
   for (int s = 0; s < 100; ++s) verlet.step(bearing);  // warm-up
+  // CPU time beside the wall time: on a shared machine the process's CPU seconds (all
+  // threads) move much less with the load than its wall seconds.
+  auto cpu_seconds = [] {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+  };
+  const double cpu0 = cpu_seconds();
   const auto t1 = std::chrono::steady_clock::now();
   for (long long s = 0; s < steps; ++s) verlet.step(bearing);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  const double cpu = cpu_seconds() - cpu0;
   const double rate = particles * double(steps) / wall;
   std::printf(
       "threads %d  %lld steps  %.3f s  %.1f M particle-steps/s  (%.1f ns/particle-step, %.0f "
-      "us/step)\n",
-      threads, steps, wall, rate * 1e-6, 1e9 / rate, 1e6 * wall / steps);
+      "us/step)  cpu %.3f s\n",
+      threads, steps, wall, rate * 1e-6, 1e9 / rate, 1e6 * wall / steps, cpu);
   bearing.request_recording();
   bearing.compute_forces();
   const auto e = bearing.energy();
   const std::string state = bearing.check_state();
   std::printf("dt %.3g s: t = %.3g s, kinetic %.4g J, elastic %.4g J, state: %s\n", dt,
               bearing.time(), e.kinetic, e.potential, state.empty() ? "ok" : state.c_str());
+  // FNV-1a over the bits of every particle's and ball's state: two builds (or thread
+  // counts) that step alike print the same hash.
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  auto mix = [&](std::span<const double> values) {
+    for (double v : values) {
+      const auto bits = std::bit_cast<std::uint64_t>(v);
+      for (int k = 0; k < 8; ++k) hash = (hash ^ ((bits >> (8 * k)) & 0xff)) * 0x100000001b3ull;
+    }
+  };
+  const BondedBody& solid = bearing.solid();
+  for (auto values : {solid.x(), solid.y(), solid.theta(), solid.vx(), solid.vy(), solid.omega(),
+                      bearing.ball_x(), bearing.ball_y()})
+    mix(values);
+  std::printf("state hash %016llx\n", static_cast<unsigned long long>(hash));
   return 0;
 }

@@ -8,4 +8,7 @@ bearingsim_add_library(mechanics PUBLIC ${mech_deps}
   PRIVATE SUNDIALS::kinsol SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 # No errno from the math functions (nothing reads it): sqrt then has no error branch, and
 # the hot loops over bonds and contacts vectorise. Results are unchanged (sqrt is exact).
-target_compile_options(bearingsim_mechanics PRIVATE -fno-math-errno)
+# No contraction of a·b + c into one FMA (GCC's default for C++ contracts wherever the
+# target has FMA, as the AVX-512 clones of the bonded body's kernels do): every clone and
+# every -march then rounds alike, so results do not depend on the CPU.
+target_compile_options(bearingsim_mechanics PRIVATE -fno-math-errno -ffp-contract=off)

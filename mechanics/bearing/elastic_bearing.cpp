@@ -298,7 +298,12 @@ void ElasticBearing::forces(const Law& law) {
     }
     kick_now_ = true;
   }
-  solid_->compute_forces();
+  // Outside a recording the resultants are deferred: each particle's is summed when a
+  // contact or the shaft first needs it, the rest in the next drift's pass (the same sums).
+  if constexpr (kRecord)
+    solid_->compute_forces();
+  else
+    solid_->compute_bond_loads();
   RollingElements& e = elements_;
   e.begin_forces(config_);
   if constexpr (kRecord) {
@@ -391,15 +396,16 @@ void ElasticBearing::forces(const Law& law) {
 
   // The shaft: the load, its own weight, and what the bonds pull on the particles it carries.
   e.load_shaft(config_, shaft_disk_mass_);
-  const auto fxs = solid_->force_x(), fys = solid_->force_y(), tqs = solid_->torque();
   double torque = 0.0;
   for (std::size_t k = 0; k < bore_.size(); ++k) {
     const int i = bore_[k];
-    e.shaft_fx += fxs[i];
-    e.shaft_fy += fys[i];
+    double fxi, fyi, tqi;
+    solid_->resultant(std::size_t(i), fxi, fyi, tqi);
+    e.shaft_fx += fxi;
+    e.shaft_fy += fyi;
     if constexpr (kRecord) {
       const double rx = solid_->x()[i] - e.shaft_x, ry = solid_->y()[i] - e.shaft_y;
-      torque += rx * fys[i] - ry * fxs[i] + tqs[i];
+      torque += rx * fyi - ry * fxi + tqi;
     }
   }
   // The torque the ring puts on the shaft (what the drive must overcome, with a sign).

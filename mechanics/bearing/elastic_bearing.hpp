@@ -6,7 +6,9 @@
 // parallel pass per phase for all 36,000 particles. The integrator's second half kick of
 // a step and the first of the next are applied together in the next drift's pass (the
 // same forces, so the same arithmetic as two kicks), except after a recording force
-// evaluation, when the output reads the velocities.
+// evaluation, when the output reads the velocities. In that same pass the particles sum
+// their bonds' loads (BondedBody's deferred resultants): the force evaluation computes the
+// bond loads only, and the particles a contact or the shaft touches sum theirs at once.
 //  - the inner ring: its packing. Its innermost particles (those touching
 //    the bore) are carried by the shaft, a rigid disk at the bore: a kinematic constraint
 //    (their pose is the shaft's pose times their initial place), not beams to a rigid

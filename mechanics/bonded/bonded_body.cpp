@@ -121,7 +121,10 @@ BondedBody::BondedBody(const Packing& packing, const BondedBodySettings& setting
   bond_n0y_.resize(nb);
   bond_eta_a_.resize(nb);
   bond_eta_b_.resize(nb);
-  bond_load_.assign(6 * nb, 0.0);
+  bond_fx_.assign(nb, 0.0);
+  bond_fy_.assign(nb, 0.0);
+  bond_ti_.assign(nb, 0.0);
+  bond_tj_.assign(nb, 0.0);
   const double zeta = settings.bond_damping_ratio;
   for (std::size_t b = 0; b < nb; ++b) {
     const auto [i, j] = pairs[b];
@@ -147,19 +150,21 @@ BondedBody::BondedBody(const Packing& packing, const BondedBodySettings& setting
     bond_eta_b_[b] = 2.0 * zeta / w_bend;
   }
 
-  // Incidence lists in bond order (so every particle sums its bonds in a fixed order).
-  inc_start_.assign(n + 1, 0);
+  // Incidence in bond order (so every particle sums its bonds in a fixed order): the bonds
+  // where p is the j end, listed; those where it is the i end, a range (sorted by i).
+  jend_start_.assign(n + 1, 0);
+  iend_start_.assign(n + 1, 0);
   for (std::size_t b = 0; b < nb; ++b) {
-    ++inc_start_[bond_i_[b] + 1];
-    ++inc_start_[bond_j_[b] + 1];
+    ++iend_start_[bond_i_[b] + 1];
+    ++jend_start_[bond_j_[b] + 1];
   }
-  std::partial_sum(inc_start_.begin(), inc_start_.end(), inc_start_.begin());
-  inc_slot_.resize(2 * nb);
-  std::vector<std::int32_t> fill(inc_start_.begin(), inc_start_.end() - 1);
-  for (std::size_t b = 0; b < nb; ++b) {
-    inc_slot_[fill[bond_i_[b]]++] = static_cast<std::int32_t>(2 * b);
-    inc_slot_[fill[bond_j_[b]]++] = static_cast<std::int32_t>(2 * b + 1);
-  }
+  std::partial_sum(iend_start_.begin(), iend_start_.end(), iend_start_.begin());
+  std::partial_sum(jend_start_.begin(), jend_start_.end(), jend_start_.begin());
+  jend_bond_.resize(nb);
+  std::vector<std::int32_t> fill(jend_start_.begin(), jend_start_.end() - 1);
+  for (std::size_t b = 0; b < nb; ++b)
+    jend_bond_[fill[bond_j_[b]]++] = static_cast<std::int32_t>(b);
+  summed_at_.assign(n, 0);
   select_kernels();
   compute_forces();
 }
@@ -225,6 +230,7 @@ void BondedBody::fix(std::size_t i, bool x, bool y, bool rotation) {
 }
 
 void BondedBody::set_external_load(std::size_t i, double fx, double fy, double torque) {
+  settle_resultants();  // the deferred sums belong to the loads as they were
   forces_stale_ = true;
   ext_fx_[i] = fx;
   ext_fy_[i] = fy;
@@ -232,6 +238,7 @@ void BondedBody::set_external_load(std::size_t i, double fx, double fy, double t
 }
 
 void BondedBody::group_force(std::span<const int> group, double& fx, double& fy) const {
+  settle_resultants();
   fx = fy = 0.0;
   for (int i : group) {
     fx += fx_[i];
@@ -248,13 +255,13 @@ struct BondPassData {
   const int *bi, *bj;
   const double *len, *ka, *kb, *n0x, *n0y, *eta_a, *eta_b;
   const double *x, *y, *c, *s, *vx, *vy, *w;
-  double* load;
+  double *fx, *fy, *ti, *tj;
 };
 
 // Bonds [begin, end), vectorised: the two particles' states gathered lane by lane, the
 // bond constants loaded and the loads stored contiguously (check with -fopt-info-vec:
 // "loop vectorized" at this loop). Lanes compute exactly what the scalar loop did (no
-// reassociation: -ffp-contract stays off under -std=c++20), so results are unchanged.
+// reassociation, and -ffp-contract=off: mechanics/CMakeLists.txt), so results are unchanged.
 template <bool kBondDamping>
 [[gnu::always_inline]] inline void bond_kernel(std::ptrdiff_t begin, std::ptrdiff_t end,
                                                const BondPassData& d) {
@@ -274,7 +281,10 @@ template <bool kBondDamping>
   const double* __restrict vx = d.vx;
   const double* __restrict vy = d.vy;
   const double* __restrict w = d.w;
-  double* __restrict load = d.load;
+  double* __restrict fx = d.fx;
+  double* __restrict fy = d.fy;
+  double* __restrict ti = d.ti;
+  double* __restrict tj = d.tj;
   // simd: the bonds are independent (each writes its own slots); with -fno-math-errno
   // (mechanics/CMakeLists.txt) sqrt has no error branch and the loop vectorises.
   BONDED_OMP("omp simd")
@@ -288,20 +298,19 @@ template <bool kBondDamping>
     } else {
       l = beam_end_loads<false>(k, n0x[b], n0y[b], x[i], y[i], c[i], s[i], x[j], y[j], c[j], s[j]);
     }
-    load[6 * b] = l.fx;
-    load[6 * b + 1] = l.fy;
-    load[6 * b + 2] = l.torque_i;
-    load[6 * b + 3] = -l.fx;
-    load[6 * b + 4] = -l.fy;
-    load[6 * b + 5] = l.torque_j;
+    fx[b] = l.fx;
+    fy[b] = l.fy;
+    ti[b] = l.torque_i;
+    tj[b] = l.torque_j;
   }
 }
 
-// The kernel compiled twice, for the baseline x86-64 (2 lanes) and for AVX2 (4 lanes, with
-// hardware gathers), the one the CPU runs chosen when the program loads. The same IEEE
-// operations either way (no FMA is enabled), so both give the same bits.
+// The kernels compiled for the baseline x86-64 (2 lanes), AVX2 (4 lanes, hardware
+// gathers) and AVX-512 (8 lanes), the one the CPU runs chosen when the program loads. The
+// same IEEE operations on every path (AVX-512 has FMA, but -ffp-contract=off keeps a·b + c
+// two roundings: mechanics/CMakeLists.txt), so all give the same bits.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define BONDED_CLONES [[gnu::target_clones("avx2", "default")]]
+#define BONDED_CLONES [[gnu::target_clones("avx512f", "avx2", "default")]]
 #else
 #define BONDED_CLONES
 #endif
@@ -326,26 +335,16 @@ void thread_share(std::ptrdiff_t n, std::ptrdiff_t& begin, std::ptrdiff_t& end) 
   end = begin + q + (t < r ? 1 : 0);
 }
 
-}  // namespace
+// The particle passes work in chunks of this many particles: the chunk's resultants are
+// summed, then kicked and drifted while its arrays are still in the L1 cache.
+constexpr std::ptrdiff_t kChunk = 256;
 
-// Called inside a parallel region; ends with the barrier the gather needs.
-template <bool kBondDamping>
-void BondedBody::bond_pass() {
-  const BondPassData d{bond_i_.data(),     bond_j_.data(),   bond_len_.data(), bond_ka_.data(),
-                       bond_kb_.data(),    bond_n0x_.data(), bond_n0y_.data(), bond_eta_a_.data(),
-                       bond_eta_b_.data(), x_.data(),        y_.data(),        co_.data(),
-                       si_.data(),         vx_.data(),       vy_.data(),       w_.data(),
-                       bond_load_.data()};
-  std::ptrdiff_t begin = 0, end = 0;
-  thread_share(static_cast<std::ptrdiff_t>(bond_i_.size()), begin, end);
-  if constexpr (kBondDamping)
-    bond_kernel_damped(begin, end, d);
-  else
-    bond_kernel_undamped(begin, end, d);
-  BONDED_OMP("omp barrier")
-}
-
-namespace {
+// The particles' arrays for the passes over particles (each iteration touches its own
+// particle only: `omp simd` vectorises them).
+struct ParticlePassData {
+  double *x, *y, *th, *c, *s, *vx, *vy, *w;
+  const double *fx, *fy, *tq, *imx, *imy, *ij;
+};
 
 // Half kick of one degree of freedom; mass-proportional damping on free ones only (a
 // prescribed velocity stays).
@@ -369,100 +368,258 @@ inline void turn(double& c, double& s, double a) {
   s = sn * f;
 }
 
+// What a pass over particles does to each: a half kick by h1; that kick and the drift by
+// dt; or a half kick by h2 (the end of a step), then by h1 and the drift (the next one's
+// start). Two kicks are two roundings, as in separate passes.
+enum class ParticleMove { kick, kick_drift, kick_kick_drift };
+
+template <bool kGlobalDamping>
+[[gnu::always_inline]] inline void particle_kernel(std::ptrdiff_t begin, std::ptrdiff_t end,
+                                                   const ParticlePassData& d, ParticleMove move,
+                                                   double h2, double h1, double dt,
+                                                   double damping) {
+  double* __restrict px = d.x;
+  double* __restrict py = d.y;
+  double* __restrict pth = d.th;
+  double* __restrict pc = d.c;
+  double* __restrict ps = d.s;
+  double* __restrict pvx = d.vx;
+  double* __restrict pvy = d.vy;
+  double* __restrict pw = d.w;
+  const double* __restrict pfx = d.fx;
+  const double* __restrict pfy = d.fy;
+  const double* __restrict ptq = d.tq;
+  const double* __restrict pimx = d.imx;
+  const double* __restrict pimy = d.imy;
+  const double* __restrict pij = d.ij;
+  const double ch2 = damping * h2, ch1 = damping * h1;
+  if (move == ParticleMove::kick) {
+    BONDED_OMP("omp simd")
+    for (std::ptrdiff_t i = begin; i < end; ++i) {
+      pvx[i] = kicked<kGlobalDamping>(pvx[i], pfx[i], pimx[i], h1, ch1);
+      pvy[i] = kicked<kGlobalDamping>(pvy[i], pfy[i], pimy[i], h1, ch1);
+      pw[i] = kicked<kGlobalDamping>(pw[i], ptq[i], pij[i], h1, ch1);
+    }
+    return;
+  }
+  // The drift, after one kick (kTwice false) or two: a lambda so that each loop is
+  // branch-free (omp simd does not if-convert the choice).
+  auto kick_drift = [&]<bool kTwice>() {
+    BONDED_OMP("omp simd")
+    for (std::ptrdiff_t i = begin; i < end; ++i) {
+      double vxi = pvx[i], vyi = pvy[i], wi = pw[i];
+      if constexpr (kTwice) {
+        vxi = kicked<kGlobalDamping>(vxi, pfx[i], pimx[i], h2, ch2);
+        vyi = kicked<kGlobalDamping>(vyi, pfy[i], pimy[i], h2, ch2);
+        wi = kicked<kGlobalDamping>(wi, ptq[i], pij[i], h2, ch2);
+      }
+      vxi = kicked<kGlobalDamping>(vxi, pfx[i], pimx[i], h1, ch1);
+      vyi = kicked<kGlobalDamping>(vyi, pfy[i], pimy[i], h1, ch1);
+      wi = kicked<kGlobalDamping>(wi, ptq[i], pij[i], h1, ch1);
+      pvx[i] = vxi;
+      pvy[i] = vyi;
+      pw[i] = wi;
+      px[i] += vxi * dt;
+      py[i] += vyi * dt;
+      pth[i] += wi * dt;
+      turn(pc[i], ps[i], wi * dt);
+    }
+  };
+  if (move == ParticleMove::kick_kick_drift)
+    kick_drift.template operator()<true>();
+  else
+    kick_drift.template operator()<false>();
+}
+
+BONDED_CLONES void particle_kernel_undamped(std::ptrdiff_t begin, std::ptrdiff_t end,
+                                            const ParticlePassData& d, ParticleMove move, double h2,
+                                            double h1, double dt, double damping) {
+  particle_kernel<false>(begin, end, d, move, h2, h1, dt, damping);
+}
+BONDED_CLONES void particle_kernel_damped(std::ptrdiff_t begin, std::ptrdiff_t end,
+                                          const ParticlePassData& d, ParticleMove move, double h2,
+                                          double h1, double dt, double damping) {
+  particle_kernel<true>(begin, end, d, move, h2, h1, dt, damping);
+}
+
+// One call of the kernel for the damping chosen at set-up.
+template <bool kGlobalDamping>
+inline void move_particles(std::ptrdiff_t begin, std::ptrdiff_t end, const ParticlePassData& d,
+                           ParticleMove move, double h2, double h1, double dt, double damping) {
+  if constexpr (kGlobalDamping)
+    particle_kernel_damped(begin, end, d, move, h2, h1, dt, damping);
+  else
+    particle_kernel_undamped(begin, end, d, move, h2, h1, dt, damping);
+}
+
 }  // namespace
 
-// The particles' arrays, as restrict pointers for the passes over particles (each
-// iteration touches its own particle only: `omp for simd` vectorises them).
-#define BONDED_PARTICLE_POINTERS                  \
-  double* __restrict px = x_.data();              \
-  double* __restrict py = y_.data();              \
-  double* __restrict pth = th_.data();            \
-  double* __restrict pc = co_.data();             \
-  double* __restrict ps = si_.data();             \
-  double* __restrict pvx = vx_.data();            \
-  double* __restrict pvy = vy_.data();            \
-  double* __restrict pw = w_.data();              \
-  double* __restrict pfx = fx_.data();            \
-  double* __restrict pfy = fy_.data();            \
-  double* __restrict ptq = tq_.data();            \
-  const double* __restrict pimx = inv_mx_.data(); \
-  const double* __restrict pimy = inv_my_.data(); \
-  const double* __restrict pij = inv_j_.data();   \
-  (void)px, (void)py, (void)pth, (void)pc, (void)ps, (void)pfx, (void)pfy, (void)ptq
+// Called inside a parallel region; ends with the barrier the gather needs.
+template <bool kBondDamping>
+void BondedBody::bond_pass() {
+  const BondPassData d{bond_i_.data(),     bond_j_.data(),   bond_len_.data(), bond_ka_.data(),
+                       bond_kb_.data(),    bond_n0x_.data(), bond_n0y_.data(), bond_eta_a_.data(),
+                       bond_eta_b_.data(), x_.data(),        y_.data(),        co_.data(),
+                       si_.data(),         vx_.data(),       vy_.data(),       w_.data(),
+                       bond_fx_.data(),    bond_fy_.data(),  bond_ti_.data(),  bond_tj_.data()};
+  std::ptrdiff_t begin = 0, end = 0;
+  thread_share(static_cast<std::ptrdiff_t>(bond_i_.size()), begin, end);
+  if constexpr (kBondDamping)
+    bond_kernel_damped(begin, end, d);
+  else
+    bond_kernel_undamped(begin, end, d);
+  BONDED_OMP("omp barrier")
+}
 
-// Half kick with the current resultants, then the drift (the first pass of a run).
+void BondedBody::fresh_stamps() {
+  if (++evaluation_ == 0) {  // the counter wrapped: no stamp may match by accident
+    std::fill(summed_at_.begin(), summed_at_.end(), 0u);
+    evaluation_ = 1;
+  }
+}
+
+void BondedBody::begin_evaluation() {
+  fresh_stamps();
+  resultants_pending_ = true;
+}
+
+namespace {
+
+// The arrays a particle's resultant is summed from, and where it goes.
+struct GatherData {
+  const std::int32_t *jstart, *jbond, *istart;
+  const double *fx, *fy, *ti, *tj;         // the bonds' loads
+  const double *ext_fx, *ext_fy, *ext_tq;  // external loads
+  const std::uint32_t* stamp;
+  std::uint32_t now;
+  double *out_fx, *out_fy, *out_tq;
+};
+
+// Particles [begin, end) not summed yet (stamp ≠ now): the external load, then the bonds
+// where p is the j end (the force negated: the same bits as adding a stored negative),
+// then those where it is the i end: bond order.
+// Not vectorised: the sums are in order (a vector "fold-left" reduction only adds set-up).
+[[gnu::optimize("no-tree-vectorize")]] void gather_kernel(std::ptrdiff_t begin, std::ptrdiff_t end,
+                                                          const GatherData& g) {
+  const std::int32_t* __restrict jstart = g.jstart;
+  const std::int32_t* __restrict jbond = g.jbond;
+  const std::int32_t* __restrict istart = g.istart;
+  const double* __restrict lfx = g.fx;
+  const double* __restrict lfy = g.fy;
+  const double* __restrict lti = g.ti;
+  const double* __restrict ltj = g.tj;
+  const double* __restrict efx = g.ext_fx;
+  const double* __restrict efy = g.ext_fy;
+  const double* __restrict etq = g.ext_tq;
+  const std::uint32_t* __restrict stamp = g.stamp;
+  double* __restrict ofx = g.out_fx;
+  double* __restrict ofy = g.out_fy;
+  double* __restrict otq = g.out_tq;
+  const std::uint32_t now = g.now;
+  for (std::ptrdiff_t p = begin; p < end; ++p) {
+    if (stamp[p] == now) continue;  // summed already (a contact's add_force)
+    double fx = efx[p], fy = efy[p], tq = etq[p];
+    const std::int32_t j_end = jstart[p + 1];
+    for (std::int32_t e = jstart[p]; e < j_end; ++e) {
+      const std::int32_t b = jbond[e];
+      fx += -lfx[b];
+      fy += -lfy[b];
+      tq += ltj[b];
+    }
+    const std::int32_t i_end = istart[p + 1];
+    for (std::int32_t b = istart[p]; b < i_end; ++b) {
+      fx += lfx[b];
+      fy += lfy[b];
+      tq += lti[b];
+    }
+    ofx[p] = fx;
+    ofy[p] = fy;
+    otq[p] = tq;
+  }
+}
+
+}  // namespace
+
+void BondedBody::gather_range(std::ptrdiff_t begin, std::ptrdiff_t end) const {
+  const GatherData g{jend_start_.data(), jend_bond_.data(), iend_start_.data(), bond_fx_.data(),
+                     bond_fy_.data(),    bond_ti_.data(),   bond_tj_.data(),    ext_fx_.data(),
+                     ext_fy_.data(),     ext_tq_.data(),    summed_at_.data(),  evaluation_,
+                     fx_.data(),         fy_.data(),        tq_.data()};
+  gather_kernel(begin, end, g);
+}
+
+void BondedBody::gather_one(std::size_t i) const {
+  if (summed_at_[i] == evaluation_) return;
+  gather_range(std::ptrdiff_t(i), std::ptrdiff_t(i) + 1);
+  summed_at_[i] = evaluation_;
+}
+
+void BondedBody::settle_resultants() const {
+  if (!resultants_pending_) return;
+  const int nt = threads();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
+  BONDED_OMP("omp parallel num_threads(nt)") {
+    std::ptrdiff_t begin = 0, end = 0;
+    thread_share(n, begin, end);
+    gather_range(begin, end);
+  }
+  (void)nt;
+  resultants_pending_ = false;
+}
+
+// Half kick with the current resultants (summed first where deferred), then the drift.
 template <bool kGlobalDamping>
 void BondedBody::kick_drift(double h, double dt) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
-  const double ch = settings_.global_damping * h;
-  BONDED_PARTICLE_POINTERS;
-  BONDED_OMP("omp for simd schedule(static)")
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const double vxi = kicked<kGlobalDamping>(pvx[i], pfx[i], pimx[i], h, ch);
-    const double vyi = kicked<kGlobalDamping>(pvy[i], pfy[i], pimy[i], h, ch);
-    const double wi = kicked<kGlobalDamping>(pw[i], ptq[i], pij[i], h, ch);
-    pvx[i] = vxi;
-    pvy[i] = vyi;
-    pw[i] = wi;
-    px[i] += vxi * dt;
-    py[i] += vyi * dt;
-    pth[i] += wi * dt;
-    turn(pc[i], ps[i], wi * dt);
+  const ParticlePassData d{x_.data(),  y_.data(),      th_.data(),     co_.data(),   si_.data(),
+                           vx_.data(), vy_.data(),     w_.data(),      fx_.data(),   fy_.data(),
+                           tq_.data(), inv_mx_.data(), inv_my_.data(), inv_j_.data()};
+  const bool gather = resultants_pending_;
+  std::ptrdiff_t begin = 0, end = 0;
+  thread_share(static_cast<std::ptrdiff_t>(size()), begin, end);
+  for (std::ptrdiff_t c = begin; c < end; c += kChunk) {
+    const std::ptrdiff_t e = std::min(end, c + kChunk);
+    if (gather) gather_range(c, e);
+    move_particles<kGlobalDamping>(c, e, d, ParticleMove::kick_drift, 0.0, h, dt,
+                                   settings_.global_damping);
   }
+  BONDED_OMP("omp barrier")
 }
 
 template <bool kGlobalDamping>
 void BondedBody::gather_kick(double h2, double h1, double dt) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
-  const double ch2 = settings_.global_damping * h2, ch1 = settings_.global_damping * h1;
-  const std::int32_t* __restrict start = inc_start_.data();
-  const std::int32_t* __restrict slot = inc_slot_.data();
-  const double* __restrict load = bond_load_.data();
-  BONDED_OMP("omp for schedule(static)")
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    double fx = ext_fx_[i], fy = ext_fy_[i], tq = ext_tq_[i];
-    for (std::int32_t e = start[i]; e < start[i + 1]; ++e) {
-      const double* l = load + 3 * std::ptrdiff_t(slot[e]);
-      fx += l[0];
-      fy += l[1];
-      tq += l[2];
-    }
-    fx_[i] = fx;
-    fy_[i] = fy;
-    tq_[i] = tq;
-    if (h2 == 0.0) continue;  // forces only
-    double vxi = kicked<kGlobalDamping>(vx_[i], fx, inv_mx_[i], h2, ch2);
-    double vyi = kicked<kGlobalDamping>(vy_[i], fy, inv_my_[i], h2, ch2);
-    double wi = kicked<kGlobalDamping>(w_[i], tq, inv_j_[i], h2, ch2);
-    if (dt > 0.0) {
-      vxi = kicked<kGlobalDamping>(vxi, fx, inv_mx_[i], h1, ch1);
-      vyi = kicked<kGlobalDamping>(vyi, fy, inv_my_[i], h1, ch1);
-      wi = kicked<kGlobalDamping>(wi, tq, inv_j_[i], h1, ch1);
-      x_[i] += vxi * dt;
-      y_[i] += vyi * dt;
-      th_[i] += wi * dt;
-      turn(co_[i], si_[i], wi * dt);
-    }
-    vx_[i] = vxi;
-    vy_[i] = vyi;
-    w_[i] = wi;
+  const ParticlePassData d{x_.data(),  y_.data(),      th_.data(),     co_.data(),   si_.data(),
+                           vx_.data(), vy_.data(),     w_.data(),      fx_.data(),   fy_.data(),
+                           tq_.data(), inv_mx_.data(), inv_my_.data(), inv_j_.data()};
+  std::ptrdiff_t begin = 0, end = 0;
+  thread_share(static_cast<std::ptrdiff_t>(size()), begin, end);
+  for (std::ptrdiff_t c = begin; c < end; c += kChunk) {
+    const std::ptrdiff_t e = std::min(end, c + kChunk);
+    gather_range(c, e);
+    if (h2 == 0.0) continue;  // resultants only
+    if (dt > 0.0)
+      move_particles<kGlobalDamping>(c, e, d, ParticleMove::kick_kick_drift, h2, h1, dt,
+                                     settings_.global_damping);
+    else
+      move_particles<kGlobalDamping>(c, e, d, ParticleMove::kick, 0.0, h2, 0.0,
+                                     settings_.global_damping);
   }
+  BONDED_OMP("omp barrier")
 }
 
 template <bool kGlobalDamping>
 void BondedBody::kick_only(double h) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
-  const double ch = settings_.global_damping * h;
-  BONDED_PARTICLE_POINTERS;
-  BONDED_OMP("omp for simd schedule(static)")
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    pvx[i] = kicked<kGlobalDamping>(pvx[i], pfx[i], pimx[i], h, ch);
-    pvy[i] = kicked<kGlobalDamping>(pvy[i], pfy[i], pimy[i], h, ch);
-    pw[i] = kicked<kGlobalDamping>(pw[i], ptq[i], pij[i], h, ch);
-  }
+  const ParticlePassData d{x_.data(),  y_.data(),      th_.data(),     co_.data(),   si_.data(),
+                           vx_.data(), vy_.data(),     w_.data(),      fx_.data(),   fy_.data(),
+                           tq_.data(), inv_mx_.data(), inv_my_.data(), inv_j_.data()};
+  std::ptrdiff_t begin = 0, end = 0;
+  thread_share(static_cast<std::ptrdiff_t>(size()), begin, end);
+  move_particles<kGlobalDamping>(begin, end, d, ParticleMove::kick, 0.0, h, 0.0,
+                                 settings_.global_damping);
+  BONDED_OMP("omp barrier")
 }
 
 void BondedBody::kick(double h) {
+  settle_resultants();
   const int nt = threads();
   BONDED_OMP("omp parallel num_threads(nt)") {
     (this->*kick_only_)(h);
@@ -476,6 +633,7 @@ void BondedBody::kick_and_drift(double h, double dt) {
     (this->*kick_drift_)(h, dt);
   }
   (void)nt;
+  resultants_pending_ = false;
   forces_stale_ = true;
 }
 
@@ -500,7 +658,7 @@ void BondedBody::add_bond_virial(std::span<double> sxx, std::span<double> sxy,
     const double dx = x_[j] - x_[i], dy = y_[j] - y_[i];
     const double share_i = radius_[i] / (radius_[i] + radius_[j]);
     const double share_j = 1.0 - share_i;
-    const double fx = bond_load_[6 * b], fy = bond_load_[6 * b + 1];  // on i; on j: minus
+    const double fx = bond_fx_[b], fy = bond_fy_[b];  // on i; on j: minus
     // i: r = share_i·d, f;  j: r = −share_j·d, −f: the same sign of f ⊗ d on both.
     sxx[i] += fx * dx * share_i;
     sxy[i] += fx * dy * share_i;
@@ -514,10 +672,22 @@ void BondedBody::add_bond_virial(std::span<double> sxx, std::span<double> sxy,
 }
 
 void BondedBody::compute_forces() {
+  begin_evaluation();
   const int nt = threads();
   BONDED_OMP("omp parallel num_threads(nt)") {
     (this->*bond_pass_)();
     (this->*gather_kick_)(0.0, 0.0, 0.0);
+  }
+  (void)nt;
+  resultants_pending_ = false;
+  forces_stale_ = false;
+}
+
+void BondedBody::compute_bond_loads() {
+  begin_evaluation();
+  const int nt = threads();
+  BONDED_OMP("omp parallel num_threads(nt)") {
+    (this->*bond_pass_)();
   }
   (void)nt;
   forces_stale_ = false;
@@ -530,11 +700,12 @@ void BondedBody::step() {
 void BondedBody::run(long long steps) {
   if (steps <= 0) return;
   if (forces_stale_) compute_forces();
+  settle_resultants();
+  fresh_stamps();  // no particle counts as summed in the evaluations below
   const int nt = threads();
   const double dt = dt_, h = 0.5 * dt_;
-  // One parallel region for all the steps: the passes are orphaned `omp for`s, each
-  // ending in the barrier the next pass needs. Step k's second half kick is fused with
-  // step k+1's first half kick and drift.
+  // One parallel region for all the steps: each pass ends in the barrier the next pass
+  // needs. Step k's second half kick is fused with step k+1's first half kick and drift.
   BONDED_OMP("omp parallel num_threads(nt)") {
     (this->*kick_drift_)(h, dt);
     for (long long s = 0; s < steps; ++s) {

@@ -8,14 +8,22 @@
 // disks in spatial cell order, so a bond's two particles are close in memory.
 //
 // The force loop, the hot loop, is two passes with no per-bond branch or indirect call:
-//  1. per bond (in parallel): the beam's loads into the bond's own slots (force on i,
-//     torque on i, torque on j);
-//  2. per particle (in parallel): the sum of its bonds' loads through a particle→bond
-//     incidence list built at set-up (±force by the end it holds), in a fixed order, and
-//     the velocity Verlet kick.
+//  1. per bond (in parallel, vectorised): the beam's loads into the bond's own slots (force
+//     on i, torque on i, torque on j; the force on j is minus that on i);
+//  2. per particle (in parallel): the external load plus its bonds' loads, in bond order
+//     (the bonds where it is the j end, through an index list built at set-up, then those
+//     where it is the i end, a contiguous range: bonds are sorted by (i, j)), and the
+//     velocity Verlet kick, in chunks that stay in the L1 cache.
 // Every sum is over a fixed sequence whatever the thread count, so results are bit for bit
 // the same for any number of threads (and from run to run). Whether bond damping and
 // global damping run is a template parameter, chosen once when the settings are made.
+//
+// Deferred resultants (for a model that steps by phases, the elastic bearing):
+// compute_bond_loads() runs pass 1 only; each particle's resultant is summed when it is
+// first needed — by add_force() for that particle (a contact), resultant(), or, for all
+// the rest, inside the next kick_and_drift()'s own pass, so the step makes one pass over
+// the particles instead of two. The sums are the same, in the same order, as
+// compute_forces()'s: the results do not depend on which path ran.
 //
 // Orientation: each particle carries θ (reported) and the unit vector (cos θ, sin θ) that
 // the kernel uses; the drift turns the vector by ω·Δt with short series of cos and sin
@@ -27,6 +35,7 @@
 // later change (defects, decohesion).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -74,7 +83,10 @@ class BondedBody {
   int bond_i(std::size_t b) const { return bond_i_[b]; }
   int bond_j(std::size_t b) const { return bond_j_[b]; }
   BeamStiffness bond_stiffness(std::size_t b) const;
-  std::size_t bonds_of(std::size_t i) const { return inc_start_[i + 1] - inc_start_[i]; }
+  std::size_t bonds_of(std::size_t i) const {
+    return std::size_t(jend_start_[i + 1] - jend_start_[i]) +
+           std::size_t(iend_start_[i + 1] - iend_start_[i]);
+  }
   const BondedBodySettings& settings() const { return settings_; }
   double mean_radius() const { return mean_radius_; }
 
@@ -90,9 +102,25 @@ class BondedBody {
   std::span<const double> inertia() const { return inertia_; }
   // Resultant on each particle from its bonds and external loads, as of the last force
   // computation (also on fixed particles: a clamp's reaction is minus this).
-  std::span<const double> force_x() const { return fx_; }
-  std::span<const double> force_y() const { return fy_; }
-  std::span<const double> torque() const { return tq_; }
+  std::span<const double> force_x() const {
+    settle_resultants();
+    return fx_;
+  }
+  std::span<const double> force_y() const {
+    settle_resultants();
+    return fy_;
+  }
+  std::span<const double> torque() const {
+    settle_resultants();
+    return tq_;
+  }
+  // One particle's resultant, summed now if it was deferred (the others stay deferred).
+  void resultant(std::size_t i, double& fx, double& fy, double& torque) {
+    if (resultants_pending_) gather_one(i);
+    fx = fx_[i];
+    fy = fy_[i];
+    torque = tq_[i];
+  }
 
   void set_pose(std::size_t i, double x, double y, double theta);
   void set_velocity(std::size_t i, double vx, double vy, double omega);
@@ -117,17 +145,22 @@ class BondedBody {
   void step();
   void run(long long steps);
   void compute_forces();  // bond loads and resultants at the current state
+  // Bond loads at the current state; the resultants deferred (see the header comment).
+  void compute_bond_loads();
 
   // --- stepping by phases, for a model that adds its own loads (the elastic bearing) ----
   // The same velocity Verlet, split so that contact forces can be added between
   // compute_forces() and the second kick: kick(h), drift(dt), compute_forces(),
   // add_force(...) for each contact, kick(h). Each pass is one parallel loop over the
   // particles (bit-identical for any thread count). time() and steps() are not advanced.
+  // compute_bond_loads() may stand for compute_forces(): kick_and_drift() then sums the
+  // deferred resultants in its own pass.
   void kick(double h);
   void drift(double dt);
   void kick_and_drift(double h, double dt);  // kick(h) then drift(dt), in one pass
   // Adds to the resultant of the last force computation (a contact's load on particle i).
   void add_force(std::size_t i, double fx, double fy, double torque) {
+    if (resultants_pending_) gather_one(i);
     fx_[i] += fx;
     fy_[i] += fy;
     tq_[i] += torque;
@@ -175,11 +208,17 @@ class BondedBody {
   void kick_drift(double h, double dt);
   template <bool kGlobalDamping>
   void kick_only(double h);
-  // Resultants, then the second half kick h2 and, when dt > 0, the next step's first
-  // half kick h1 and drift (fused: one pass and one barrier less per step; the
-  // arithmetic is the same as in separate passes).
+  // Resultants (those not summed yet), then the second half kick h2 and, when dt > 0, the
+  // next step's first half kick h1 and drift (fused: one pass and one barrier less per
+  // step; the arithmetic is the same as in separate passes). h2 = 0: resultants only.
   template <bool kGlobalDamping>
   void gather_kick(double h2, double h1, double dt);
+  // The deferred resultants of particles [begin, end) that are not summed yet.
+  void gather_range(std::ptrdiff_t begin, std::ptrdiff_t end) const;
+  void gather_one(std::size_t i) const;
+  void settle_resultants() const;  // every deferred resultant, now (parallel)
+  void begin_evaluation();         // a new set of bond loads: every resultant is deferred
+  void fresh_stamps();             // no particle counts as summed
   void select_kernels();
   int threads() const;
 
@@ -187,21 +226,26 @@ class BondedBody {
   double mean_radius_ = 0.0;
   // particles
   std::vector<double> x_, y_, th_, co_, si_, vx_, vy_, w_;
-  std::vector<double> fx_, fy_, tq_, ext_fx_, ext_fy_, ext_tq_;
+  // The resultants: summed lazily from the bond loads (hence mutable; see the header).
+  mutable std::vector<double> fx_, fy_, tq_;
+  std::vector<double> ext_fx_, ext_fy_, ext_tq_;
   std::vector<double> radius_, mass_, inertia_;
   std::vector<double> inv_mx_, inv_my_, inv_j_;  // 0 on a fixed degree of freedom
   // bonds (i < j), sorted by (i, j)
   std::vector<int> bond_i_, bond_j_;
   std::vector<double> bond_len_, bond_ka_, bond_kb_, bond_n0x_, bond_n0y_;
   std::vector<double> bond_eta_a_, bond_eta_b_;  // damper time constants [s]
-  // The loads of bond b on its ends, 6 per bond: [6b, 6b+3) (fx, fy, torque) on i,
-  // [6b+3, 6b+6) on j (the force negated, its own torque): what an end receives is 3
-  // contiguous doubles at 3·slot, slot = 2b (i) or 2b + 1 (j).
-  std::vector<double> bond_load_;
-  // incidence: particle p's bonds are entries inc_start_[p] .. inc_start_[p+1] of
-  // inc_slot_, in bond order; an entry is the slot 2b (p is the bond's i) or 2b + 1 (p is
-  // its j), so one int names the bond and the end.
-  std::vector<std::int32_t> inc_start_, inc_slot_;
+  // The loads of bond b on its ends, one array each (vector stores in the bond pass): the
+  // force on i (on j: its negative), the torque on i, the torque on j.
+  std::vector<double> bond_fx_, bond_fy_, bond_ti_, bond_tj_;
+  // Incidence, in bond order: particle p is the j end of bonds jend_bond_[jend_start_[p]
+  // .. jend_start_[p+1]) and the i end of bonds [iend_start_[p], iend_start_[p+1]) (all of
+  // its j-end bonds come first: their i is below p).
+  std::vector<std::int32_t> jend_start_, jend_bond_, iend_start_;
+  // Deferred resultants: particle i's is summed iff summed_at_[i] == evaluation_.
+  mutable std::vector<std::uint32_t> summed_at_;
+  std::uint32_t evaluation_ = 0;
+  mutable bool resultants_pending_ = false;
 
   double dt_ = 1e-8, time_ = 0.0;
   long long steps_ = 0;

@@ -221,5 +221,50 @@ TEST(BondedBody, DeterministicAcrossRunsAndThreads) {
   EXPECT_EQ(diff_threads, 0u);
 }
 
+// Deferred resultants (compute_bond_loads: each particle's sum taken when add_force,
+// resultant() or the next kick_and_drift() first needs it) step exactly as the resultants
+// summed at once (compute_forces), on 1 and 2 threads, with contact-like loads added to a
+// few particles between the force evaluation and the kick.
+TEST(BondedBody, DeferredResultantsGiveTheBitsOfComputeForces) {
+  auto run = [](int threads, bool deferred) {
+    BondedBodySettings s = steel();
+    s.threads = threads;
+    s.bond_damping_ratio = 0.1;
+    BondedBody body(specimen(), s);
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> g(0.0, 1e-2);
+    for (std::size_t i = 0; i < body.size(); ++i) body.set_velocity(i, g(rng), g(rng), g(rng));
+    const double dt = 0.5 * body.critical_time_step(), h = 0.5 * dt;
+    body.compute_forces();
+    double shaft = 0.0;  // what a rigid body carried by particle 7 would read
+    for (int step = 0; step < 200; ++step) {
+      body.kick_and_drift(step == 0 ? h : dt, dt);
+      if (deferred)
+        body.compute_bond_loads();
+      else
+        body.compute_forces();
+      for (std::size_t i : {3u, 11u, 11u, 2000u}) body.add_force(i, 1e-3 * step, -2e-3, 1e-9);
+      double fx, fy, tq;
+      body.resultant(7, fx, fy, tq);
+      shaft += fx + fy + tq;
+    }
+    body.kick(h);
+    std::vector<double> state(body.x().begin(), body.x().end());
+    for (auto part : {body.y(), body.theta(), body.vx(), body.vy(), body.omega(), body.force_x(),
+                      body.force_y(), body.torque()})
+      state.insert(state.end(), part.begin(), part.end());
+    state.push_back(shaft);
+    return state;
+  };
+  const auto eager = run(1, false);
+  for (int threads : {1, 2}) {
+    const auto deferred = run(threads, true);
+    ASSERT_EQ(deferred.size(), eager.size());
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < eager.size(); ++k) differ += deferred[k] != eager[k];
+    EXPECT_EQ(differ, 0u) << threads << " threads";
+  }
+}
+
 }  // namespace
 }  // namespace bearingsim::mechanics
