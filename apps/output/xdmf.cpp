@@ -30,6 +30,50 @@ void slab(std::ostream& os, const std::string& h5, const std::string& dataset, s
   os << indent << "</DataItem>\n";
 }
 
+// Rows [offset, offset + count) of a 1-D dataset of `rows` values.
+void row_slab(std::ostream& os, const std::string& h5, const std::string& dataset, std::size_t rows,
+              std::size_t offset, std::size_t count, const std::string& indent) {
+  os << indent << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << count
+     << "\" Type=\"HyperSlab\">\n"
+     << indent << "  <DataItem Dimensions=\"3 1\" Format=\"XML\">" << offset << " 1 " << count
+     << "</DataItem>\n"
+     << indent << "  <DataItem Dimensions=\"" << rows
+     << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << dataset
+     << "</DataItem>\n"
+     << indent << "</DataItem>\n";
+}
+
+// Frame k of a ragged part (XdmfPart::frame_rows): nothing when the frame has no rows.
+void write_ragged_part(std::ostream& os, const std::string& h5, const XdmfPart& p, std::size_t k) {
+  const auto& rows = *p.frame_rows;
+  if (k >= rows.size() || rows[k][1] == 0) return;
+  const std::size_t total = rows.back()[0] + rows.back()[1];
+  const std::size_t offset = rows[k][0], count = rows[k][1];
+  const std::string in = "            ";
+  os << "        <Grid Name=\"" << p.name << "\" GridType=\"Uniform\">\n"
+     << "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << count
+     << "\" NodesPerElement=\"1\">\n"
+     << in << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << count
+     << "\" Type=\"HyperSlab\">\n"
+     << in << "  <DataItem Dimensions=\"3 1\" Format=\"XML\">0 1 " << count << "</DataItem>\n"
+     << in << "  <DataItem Dimensions=\"" << p.particles
+     << "\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << p.vertex_dataset
+     << "</DataItem>\n"
+     << in << "</DataItem>\n"
+     << "          </Topology>\n"
+     << "          <Geometry GeometryType=\"X_Y\">\n";
+  row_slab(os, h5, p.x_dataset, total, offset, count, in);
+  row_slab(os, h5, p.y_dataset, total, offset, count, in);
+  os << "          </Geometry>\n";
+  for (const XdmfScalar& f : p.fields) {
+    os << "          <Attribute Name=\"" << f.name
+       << "\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+    row_slab(os, h5, f.dataset, total, offset, count, in);
+    os << "          </Attribute>\n";
+  }
+  os << "        </Grid>\n";
+}
+
 }  // namespace
 
 void write_particles_xdmf(const std::filesystem::path& path, const std::string& h5_name,
@@ -47,6 +91,10 @@ void write_particles_xdmf(const std::filesystem::path& path, const std::string& 
        << "CollectionType=\"Spatial\">\n"
        << "        <Time Value=\"" << times[k] << "\" />\n";
     for (const XdmfPart& p : parts) {
+      if (p.frame_rows) {
+        write_ragged_part(os, h5_name, p, k);
+        continue;
+      }
       const std::string in = "            ";
       os << "        <Grid Name=\"" << p.name << "\" GridType=\"Uniform\">\n"
          << "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << p.particles

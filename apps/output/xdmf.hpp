@@ -5,7 +5,9 @@
 // the frame-first time series.
 #pragma once
 
+#include <array>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,9 +25,14 @@ struct XdmfPart {
   std::size_t particles = 0;
   std::string position_dataset;  // (frames, N, 2) world positions [m]; (N, 2) when static
   bool static_geometry = false;  // the same positions in every frame (rigid rings)
-  std::string radius_dataset;    // (N) [m], constant
+  std::string radius_dataset;    // (N) [m], constant; empty: no radius
   std::string vertex_dataset;    // (N) int64 0..N−1: the point cloud's connectivity
   std::vector<XdmfScalar> fields;
+  // A table of rows (the micro-contacts): frame k's points are rows [offset, offset + count)
+  // of the 1-D datasets x_dataset, y_dataset and of each field's (a (rows) dataset); a frame
+  // without rows leaves the part out. vertex_dataset then holds 0..(largest count − 1).
+  std::shared_ptr<const std::vector<std::array<std::size_t, 2>>> frame_rows;
+  std::string x_dataset, y_dataset;
 };
 
 // `h5_name` is the HDF5 file's name as seen from the XDMF file's folder. Writes to a

@@ -192,6 +192,15 @@ MicroContactChannel::MicroContactChannel(Recorder& recorder)
   set_unit(recorder.file(), "/observables/micro_contacts/normal_force", "N");
   set_unit(recorder.file(), "/observables/micro_contacts/x", "m");
   set_unit(recorder.file(), "/observables/micro_contacts/y", "m");
+  frame_rows_ = std::make_shared<std::vector<std::array<std::size_t, 2>>>();
+  output::XdmfPart part;
+  part.name = "micro_contacts";
+  part.frame_rows = frame_rows_;
+  part.x_dataset = "/observables/micro_contacts/x";
+  part.y_dataset = "/observables/micro_contacts/y";
+  part.vertex_dataset = "/observables/micro_contacts/vertex_index";
+  part.fields = {{"normal_force", "/observables/micro_contacts/normal_force"}};
+  recorder.add_xdmf_part(std::move(part));
 }
 
 void MicroContactChannel::append(long long step, double t, mechanics::BearingModel& model) {
@@ -203,6 +212,9 @@ void MicroContactChannel::append(long long step, double t, mechanics::BearingMod
     table_.column(4).append(c.x);
     table_.column(5).append(c.y);
   }
+  const std::size_t count = model.micro_contacts().size();
+  frame_rows_->push_back({rows_, count});
+  rows_ += count;
   table_.end_frame(step, t);
 }
 

@@ -3,6 +3,8 @@
 // made; append() writes one record.
 #pragma once
 
+#include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,6 +63,8 @@ class ShaftChannel final : public FrameChannel {
 };
 
 // /observables/micro_contacts: one row per ball–particle contact and frame.
+// Also the XDMF part "micro_contacts": each frame's contacts as points at (x, y) with their
+// normal_force (its rows per frame shared with the part; Recorder::finish completes it).
 class MicroContactChannel final : public FrameChannel {
  public:
   explicit MicroContactChannel(Recorder& recorder);
@@ -68,6 +72,8 @@ class MicroContactChannel final : public FrameChannel {
 
  private:
   output::FrameTable table_;
+  std::shared_ptr<std::vector<std::array<std::size_t, 2>>> frame_rows_;
+  std::size_t rows_ = 0;
 };
 
 // Moving particles (mechanics::ParticleFields): per frame a part's world positions, its

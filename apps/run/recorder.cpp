@@ -139,6 +139,24 @@ void Recorder::write_sample(long long step, double t, const coupling::Electrical
 }
 
 nlohmann::json Recorder::finish(const std::string& status, const std::string& error) {
+  // Ragged XDMF parts (the micro-contacts): their connectivity, 0..(largest frame − 1).
+  for (auto part = xdmf_parts_.begin(); part != xdmf_parts_.end();) {
+    if (!part->frame_rows) {
+      ++part;
+      continue;
+    }
+    std::size_t largest = 0;
+    for (const auto& rows : *part->frame_rows) largest = std::max(largest, rows[1]);
+    if (largest == 0) {
+      part = xdmf_parts_.erase(part);
+      continue;
+    }
+    std::vector<std::int64_t> index(largest);
+    for (std::size_t i = 0; i < largest; ++i) index[i] = std::int64_t(i);
+    file_.write_dataset(part->vertex_dataset, std::span<const std::int64_t>(index), {largest});
+    part->particles = largest;
+    ++part;
+  }
   file_.set_attribute("/", "status", status);
   if (!error.empty()) file_.set_attribute("/", "error", error);
   file_.close();

@@ -53,7 +53,7 @@ DIMENSIONLESS = [
     r"/observables/open_circuit/value",
     r"/observables/lambda/value",
     r"/observables/regime/value",
-    r"/observables/micro_contacts/(ball|race|particle)",
+    r"/observables/micro_contacts/(ball|race|particle|vertex_index)",
     r"/observables/micro_contacts/frame_rows/value",
     r"/particles/\w+/vertex_index",
     r"/observables/drive/(bvr_closed_form|bvr_measured|discharges)",

@@ -13,6 +13,8 @@ with the stress field) and parses each results.xdmf as XML (XDMF 3):
 - every HDF5 DataItem names an existing dataset of results.h5 with exactly the declared
   dimensions; every HyperSlab's start/stride/count lies inside it and selects as many values
   as the slab declares; geometry is N×2, every attribute N values;
+- the micro-contacts (effects.micro_contacts) are a part in every frame with contacts, its
+  points and normal_force frame k's rows of /observables/micro_contacts;
 - what the slabs select is right: the balls' glyph radius is the catalogue's 6.3 mm, the cage
   elements sit on the pitch circle (R_i + R_o)/2 = 30.3 mm, the ball centres within a
   micrometre-scale deflection of it, and the elastic stress attribute reads the dataset's
@@ -104,7 +106,7 @@ def check_run(name, folder):
     expected_parts = {"balls", "cage", "shaft", "outer_ring", "inner_ring"}
     if "housing_particles" in summary["elements"]:
         expected_parts.add("housing")
-    problems, values_checked = [], 0
+    problems, values_checked, micro_frames = [], 0, 0
     with h5py.File(folder / "results.h5", "r", locking=False) as h5:
         times = h5["/particles/balls/position/time"][()]
         check(temporal.get("CollectionType") == "Temporal" and len(frames) == len(times)
@@ -115,7 +117,12 @@ def check_run(name, folder):
             if t != times[k]:
                 problems.append(f"frame {k}: time {t} vs {times[k]}")
             parts = {g.get("Name"): g for g in frame.findall("Grid")}
-            if set(parts) != expected_parts:
+            contact_rows = None
+            if "/observables/micro_contacts/frame_rows" in h5:
+                offset, count = h5["/observables/micro_contacts/frame_rows/value"][k]
+                contact_rows = slice(int(offset), int(offset + count))
+            want = expected_parts | ({"micro_contacts"} if contact_rows and count > 0 else set())
+            if set(parts) != want:
                 problems.append(f"frame {k}: parts {sorted(parts)}")
             for part_name, grid in parts.items():
                 topology = grid.find("Topology")
@@ -125,7 +132,12 @@ def check_run(name, folder):
                 connectivity = read_item(topology.find("DataItem"), h5, problems)
                 if connectivity is not None and not np.array_equal(connectivity, np.arange(n)):
                     problems.append(f"{part_name}: connectivity is not 0..{n - 1}")
-                geometry = read_item(grid.find("Geometry/DataItem"), h5, problems)
+                geometry_node = grid.find("Geometry")
+                if geometry_node.get("GeometryType") == "X_Y":  # one item per coordinate
+                    x, y = (read_item(item, h5, problems) for item in geometry_node)
+                    geometry = None if x is None or y is None else np.column_stack([x, y])
+                else:
+                    geometry = read_item(geometry_node.find("DataItem"), h5, problems)
                 if geometry is None or geometry.shape != (n, 2):
                     problems.append(f"{part_name}: geometry {None if geometry is None else geometry.shape}")
                     continue
@@ -149,6 +161,13 @@ def check_run(name, folder):
                     r = np.hypot(geometry[:, 0], geometry[:, 1])
                     if np.max(np.abs(r - PITCH_RADIUS)) > 1e-12:
                         problems.append(f"frame {k}: cage elements at {r.min()}..{r.max()} m")
+                if part_name == "micro_contacts":
+                    mc = "/observables/micro_contacts/"
+                    xy = np.column_stack([h5[mc + "x"][contact_rows], h5[mc + "y"][contact_rows]])
+                    if not (np.array_equal(geometry, xy) and np.array_equal(
+                            attributes.get("normal_force"), h5[mc + "normal_force"][contact_rows])):
+                        problems.append(f"frame {k}: micro_contacts are not frame {k}'s rows")
+                    micro_frames += 1
                 if "stress_yy" in attributes:
                     want = h5[f"/particles/{part_name}/stress/value"][k, :, 1]
                     if not np.array_equal(attributes["stress_yy"], want):
@@ -157,6 +176,8 @@ def check_run(name, folder):
                   if f"/particles/{p}/von_mises" in h5]
     check(not problems, f"{name}: every DataItem exists with its dimensions and selects the "
           f"right values ({values_checked} part-frames)" + (f": {problems[:5]}" if problems else ""))
+    if "micro_contacts" in summary.get("effects", []):
+        check(micro_frames > 0, f"{name}: the micro-contacts are a part ({micro_frames} frames)")
     if summary["elements"].get("housing_particles"):
         attrs = {a.get("Name") for a in frames[0].findall("Grid[@Name='housing']/Attribute")}
         check(stress and {"von_mises", "stress_xx", "stress_yy", "stress_xy"} <= attrs,
