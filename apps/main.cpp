@@ -41,7 +41,7 @@ struct CliOptions {
   std::string scene_path, out_dir = "out";
   std::vector<std::string> overrides;
   bool quiet = false, with_report = false, allow_large_memory = false, overwrite = false;
-  std::string electrical, netlists_dir;
+  std::string electrical, netlists_dir, baseline_dir;
   double netlist_at = -1.0;
   std::string netlist_out, report_dir, collect_dir, calibration_out, shard;
   int calibration_particles = 2000, jobs = 1;
@@ -67,6 +67,9 @@ void add_scene_commands(CLI::App& cli, CliOptions& o, Commands& c) {
   c.run->add_option("--netlists", o.netlists_dir,
                     "Write one SPICE netlist per electrical sample into this folder "
                     "(interval: electrical.netlists_from/_to)");
+  c.run->add_option("--baseline", o.baseline_dir,
+                    "Diagnose against this earlier run's folder (the same bearing, load and speed "
+                    "without the fault; replaces diagnosis.baseline)");
   c.run->add_flag("--report", o.with_report, "Also write the figures and DIR/report.html");
   c.run->add_flag("--allow-large-memory", o.allow_large_memory,
                   "Run even if the memory estimate exceeds the available memory");
@@ -289,6 +292,7 @@ int run_command(const CliOptions& o, bool netlists_given) {
   request.options.quiet = o.quiet;
   request.options.overwrite = o.overwrite;
   if (netlists_given) request.options.netlists_dir = o.netlists_dir;
+  if (!o.baseline_dir.empty()) request.options.baseline_dir = o.baseline_dir;
   const app::RunOutcome outcome = app::run_request(request);
   // The report says when a run was interrupted or failed, so it is made for those too.
   const int report_code = o.with_report ? app::make_report(o.out_dir, o.quiet) : 0;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <limits>
+#include <numbers>
 
 namespace bearingsim::diagnosis {
 namespace {
@@ -110,19 +113,94 @@ Peak find_peak(const Spectrum& s, double expected_hz, double tolerance) {
   return p;
 }
 
+namespace {
+
+// The Welch segment: long enough to resolve FTF/resolve_fraction, at most n samples.
+std::size_t segment_length(std::size_t n, double rate_hz, const BearingFrequencies& f,
+                           const DiagnosisSettings& settings) {
+  if (!(f.ftf_hz > 0.0)) return n;
+  return std::min(n, smooth_length_at_least(
+                         std::size_t(std::ceil(settings.resolve_fraction * rate_hz / f.ftf_hz))));
+}
+
+Spectrum envelope_spectrum(std::span<const double> samples, double rate_hz, const Band& band,
+                           std::size_t segment, bool squared) {
+  if (!(band.high_hz > band.low_hz)) return {};
+  std::vector<double> envelope = band_envelope(samples, rate_hz, band.low_hz, band.high_hz);
+  if (squared)
+    for (double& v : envelope) v *= v;
+  return welch_spectrum(envelope, rate_hz, segment);
+}
+
+double rise_db(double amplitude, double baseline) {
+  if (!(baseline > 0.0)) return amplitude > 0.0 ? 300.0 : 0.0;
+  return 20.0 * std::log10(std::max(amplitude, 1e-300) / baseline);
+}
+
+// The extreme of the baseline in the impact direction; infinite when the baseline itself
+// opens (no excursion can then be told from it).
+double impact_threshold(std::span<const double> baseline, int sign) {
+  double extreme = -std::numeric_limits<double>::infinity();
+  for (double v : baseline) {
+    if (!std::isfinite(v)) return std::numeric_limits<double>::infinity() * sign;
+    extreme = std::max(extreme, sign * v);
+  }
+  return sign * extreme;
+}
+
+// The smallest p of a line's two impact timings.
+double timing_p(const LineResult& r) {
+  return std::min(r.timing.p_value, r.envelope_timing.p_value);
+}
+
+double timing_hz(const LineResult& r) {
+  return r.timing.p_value <= r.envelope_timing.p_value ? r.timing.frequency_hz
+                                                       : r.envelope_timing.frequency_hz;
+}
+
+// Impacts modulated by the shaft or the cage (a spall carried through the load zone) are
+// timed also at their line ± any multiple of those (the gate strobes the impact train: an
+// inner-race spall's impacts at BPFI, kept in the load zone once a shaft turn, also lock at
+// BPFI − 5·f_shaft, near FTF): a detected line whose timing falls within one resolution
+// (1/span of the impacts) of such a combination of a more certain one is that one's.
+void explain_sidebands(Diagnosis& d, const BearingFrequencies& f) {
+  std::vector<LineResult*> found;
+  for (LineResult& r : d.lines)
+    if (r.detected() && r.spec.spectrum == SpectrumKind::envelope) found.push_back(&r);
+  std::sort(found.begin(), found.end(),
+            [](const LineResult* a, const LineResult* b) { return timing_p(*a) < timing_p(*b); });
+  const std::vector<double>& t = d.impact_times_s.size() >= d.envelope_impact_times_s.size()
+                                     ? d.impact_times_s
+                                     : d.envelope_impact_times_s;
+  const double span = t.size() > 1 ? t.back() - t.front() : 0.0;
+  const double resolution = span > 0.0 ? 1.0 / span : 0.0;
+  auto combination_of = [&](double candidate, double line) {
+    for (double spacing : {f.shaft_hz, f.ftf_hz}) {
+      if (!(spacing > 0.0)) continue;
+      const double m = std::round((candidate - line) / spacing);
+      if (m != 0.0 && std::abs(candidate - (line + m * spacing)) < resolution) return true;
+    }
+    return false;
+  };
+  for (std::size_t i = 1; i < found.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      if (!found[j]->detected() || !combination_of(timing_hz(*found[i]), timing_hz(*found[j])))
+        continue;
+      found[i]->status = "not_detected";
+      found[i]->reason = "a sideband of " + found[j]->spec.name;
+      break;
+    }
+}
+
+}  // namespace
+
 Diagnosis diagnose(std::span<const double> samples, double rate_hz, const BearingFrequencies& f,
                    const DiagnosisSettings& settings) {
   Diagnosis d;
   d.settings = settings;
   const std::size_t n = samples.size();
   if (n < 16 || !(rate_hz > 0.0)) return d;
-  // The segment resolves the cage line: bin <= FTF/resolve_fraction.
-  std::size_t segment = n;
-  if (f.ftf_hz > 0.0) {
-    const std::size_t needed = smooth_length_at_least(
-        std::size_t(std::ceil(settings.resolve_fraction * rate_hz / f.ftf_hz)));
-    segment = std::min(n, needed);
-  }
+  const std::size_t segment = segment_length(n, rate_hz, f, settings);
   d.direct = welch_spectrum(samples, rate_hz, segment);
   const std::vector<LineSpec> lines = characteristic_lines(f);
   double highest = 0.0;
@@ -133,12 +211,7 @@ Diagnosis diagnose(std::span<const double> samples, double rate_hz, const Bearin
     d.band = most_impulsive_band(samples, rate_hz, settings.band_floor_factor * highest,
                                  settings.kurtogram_levels);
   }
-  if (d.band.high_hz > d.band.low_hz) {
-    std::vector<double> envelope = band_envelope(samples, rate_hz, d.band.low_hz, d.band.high_hz);
-    if (settings.squared_envelope)
-      for (double& v : envelope) v *= v;
-    d.envelope = welch_spectrum(envelope, rate_hz, segment);
-  }
+  d.envelope = envelope_spectrum(samples, rate_hz, d.band, segment, settings.squared_envelope);
   d.resolution_hz = d.direct.resolution_hz;
   for (const LineSpec& spec : lines) {
     LineResult r;
@@ -166,6 +239,137 @@ Diagnosis diagnose(std::span<const double> samples, double rate_hz, const Bearin
     if (r.detected()) d.detected.push_back(spec.name);
     d.lines.push_back(r);
   }
+  d.faults = faults_of(d.detected);
+  return d;
+}
+
+std::vector<double> impact_times(std::span<const double> samples, double rate_hz, double threshold,
+                                 int sign) {
+  // NaN and ±inf compare false: an open sample is beyond on the resistance side only.
+  auto beyond = [&](double v) {
+    if (std::isnan(v)) return sign > 0;
+    return sign > 0 ? v > threshold : v < threshold;
+  };
+  std::vector<double> times;
+  const std::size_t n = samples.size();
+  for (std::size_t i = 0; i < n;) {
+    if (!beyond(samples[i])) {
+      ++i;
+      continue;
+    }
+    std::size_t extreme = i;
+    std::size_t j = i;
+    for (; j < n && beyond(samples[j]); ++j) {
+      const double v =
+          std::isnan(samples[j]) ? std::numeric_limits<double>::infinity() * sign : samples[j];
+      const double e = std::isnan(samples[extreme]) ? std::numeric_limits<double>::infinity() * sign
+                                                    : samples[extreme];
+      if (sign * v > sign * e) extreme = j;
+    }
+    times.push_back(double(extreme) / rate_hz);
+    i = j;
+  }
+  return times;
+}
+
+ImpactTiming impact_timing(std::span<const double> times_s, double expected_hz, double tolerance) {
+  ImpactTiming t;
+  t.impacts = int(times_s.size());
+  t.frequency_hz = expected_hz;
+  if (times_s.empty() || !(expected_hz > 0.0)) return t;
+  const double span = times_s.back() - times_s.front();
+  const double half = std::max(tolerance * expected_hz, span > 0.0 ? 1.0 / span : 0.0);
+  const double low = expected_hz - half, high = expected_hz + half;
+  const double step = span > 0.0 ? 1.0 / (20.0 * span) : high - low;
+  for (double f = low; f <= high + 0.5 * step; f += step) {
+    std::complex<double> sum = 0.0;
+    for (double tk : times_s) sum += std::polar(1.0, 2.0 * std::numbers::pi * f * tk);
+    const double r = std::abs(sum) / double(times_s.size());
+    if (r > t.resultant) {
+      t.resultant = r;
+      t.frequency_hz = f;
+    }
+  }
+  // Zar (Biostatistical Analysis, eq. 27.4): P(R ≥ R_obs) for N uniform phases at one f.
+  const double N = double(times_s.size()), R = N * t.resultant;
+  const double p_one = std::clamp(
+      std::exp(std::sqrt(1.0 + 4.0 * N + 4.0 * (N * N - R * R)) - (1.0 + 2.0 * N)), 0.0, 1.0);
+  // The largest of a scan over 2·half: Davies' up-crossing bound for the Rayleigh statistic
+  // Z = −ln p of times spread over `span` (the phase's rate of change has standard deviation
+  // 2π·span/√12), P(max Z > z) ≤ p + 2·half·span·√(π/3)·√z·p (docs/model.md §11.3).
+  const double scanned = 2.0 * half * span;
+  t.p_value = p_one > 0.0 ? std::min(1.0, p_one * (1.0 + std::sqrt(std::numbers::pi / 3.0) *
+                                                             scanned * std::sqrt(-std::log(p_one))))
+                          : 0.0;
+  return t;
+}
+
+Diagnosis diagnose_against_baseline(std::span<const double> samples,
+                                    std::span<const double> baseline, double rate_hz,
+                                    const BearingFrequencies& f,
+                                    const DiagnosisSettings& settings) {
+  Diagnosis d = diagnose(samples, rate_hz, f, settings);
+  if (baseline.size() < 16 || d.direct.empty()) return d;
+  d.against_baseline = true;
+  const std::size_t segment = segment_length(samples.size(), rate_hz, f, settings);
+  d.baseline_direct = welch_spectrum(baseline, rate_hz, segment);
+  d.baseline_envelope =
+      envelope_spectrum(baseline, rate_hz, d.band, segment, settings.squared_envelope);
+  d.impact_threshold = impact_threshold(baseline, settings.impact_sign);
+  d.impact_times_s = impact_times(samples, rate_hz, d.impact_threshold, settings.impact_sign);
+  if (d.band.high_hz > d.band.low_hz) {
+    auto squared_envelope = [&](std::span<const double> x) {
+      std::vector<double> e = band_envelope(x, rate_hz, d.band.low_hz, d.band.high_hz);
+      for (double& v : e) v *= v;
+      return e;
+    };
+    d.envelope_impact_threshold = impact_threshold(squared_envelope(baseline), +1);
+    d.envelope_impact_times_s =
+        impact_times(squared_envelope(samples), rate_hz, d.envelope_impact_threshold, +1);
+  }
+  d.detected.clear();
+  for (LineResult& r : d.lines) {
+    if (r.status == "unresolved") continue;
+    const bool direct = r.spec.spectrum == SpectrumKind::direct;
+    const Spectrum& base = direct ? d.baseline_direct : d.baseline_envelope;
+    auto rise_of = [&](const Peak& p) {
+      return rise_db(p.amplitude, find_peak(base, p.expected_hz, settings.tolerance).amplitude);
+    };
+    r.rise_db = rise_of(r.fundamental);
+    r.harmonic_rise_db.clear();
+    bool confirmed = false;
+    for (const Peak& h : r.harmonics) {
+      r.harmonic_rise_db.push_back(h.in_range ? rise_of(h) : 0.0);
+      if (h.in_range && h.snr_db >= settings.harmonic_threshold_db) confirmed = true;
+    }
+    r.timing = impact_timing(d.impact_times_s, r.spec.expected_hz, settings.tolerance);
+    r.envelope_timing =
+        impact_timing(d.envelope_impact_times_s, r.spec.expected_hz, settings.tolerance);
+    bool found = false;
+    if (direct) {
+      // A load turning with the shaft: the line stands, is confirmed and rose.
+      found = r.fundamental.snr_db >= settings.threshold_db && confirmed &&
+              r.rise_db >= settings.rise_db;
+    } else {
+      // A defect that strikes: impacts beyond the baseline, timed at the line.
+      auto timed = [&](const ImpactTiming& t) {
+        return t.impacts >= settings.min_impacts && t.p_value < 0.5 * settings.impact_alpha;
+      };
+      found = timed(r.timing) || timed(r.envelope_timing);
+      // Excursions timed more closely at the shaft than at the line are the signal lifted
+      // by a load turning with the shaft, not strikes.
+      const double shaft_r =
+          impact_timing(d.impact_times_s, f.shaft_hz, settings.tolerance).resultant;
+      if (found && !timed(r.envelope_timing) && shaft_r >= r.timing.resultant) {
+        found = false;
+        r.reason = "the impacts are timed at the shaft";
+      }
+    }
+    r.status = found ? "detected" : "not_detected";
+  }
+  explain_sidebands(d, f);
+  for (const LineResult& r : d.lines)
+    if (r.detected()) d.detected.push_back(r.spec.name);
   d.faults = faults_of(d.detected);
   return d;
 }

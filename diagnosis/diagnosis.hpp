@@ -47,10 +47,24 @@ struct Peak {
   bool in_range = false;  // expected frequency inside the spectrum (below Nyquist)
 };
 
+// The impacts' timing at one line (docs/model.md §11.3): the largest mean resultant length
+// r = |mean exp(2πi f t_k)| of the impact times t_k over f within tolerance of the line,
+// the f it is found at, and the Rayleigh test's probability that r is that large for
+// impacts at random times.
+struct ImpactTiming {
+  int impacts = 0;
+  double resultant = 0.0, frequency_hz = 0.0, p_value = 1.0;
+};
+
 struct LineResult {
   LineSpec spec;
   Peak fundamental;
-  std::vector<Peak> harmonics;  // orders 2, 3, ...
+  // With a baseline: the fundamental's and each harmonic's rise over the baseline's
+  // strongest peak in the same window and band [dB], and the impacts' timing.
+  double rise_db = 0.0;
+  std::vector<double> harmonic_rise_db;
+  ImpactTiming timing, envelope_timing;  // of the signal's and of the envelope's impacts
+  std::vector<Peak> harmonics;           // orders 2, 3, ...
   Peak lower_sideband, upper_sideband;
   std::string status;  // detected | not_detected | unresolved
   std::string reason;  // why unresolved
@@ -73,6 +87,17 @@ struct DiagnosisSettings {
   // The squared envelope |z|² (Randall and Antoni's recommendation: it weighs the impacts
   // above the noise between them), else |z|.
   bool squared_envelope = true;
+  // Against a baseline (docs/model.md §11.3): shaft is detected when it also rose rise_db
+  // over the baseline; a line of a defect that strikes (FTF, BPFO, BPFI, BSF, 2xBSF) when
+  // at least min_impacts impacts (excursions beyond everything the baseline showed, of the
+  // signal or of its band's squared envelope) are timed at it with a Rayleigh probability
+  // below impact_alpha / 2 (two tests).
+  double rise_db = 6.0;
+  int min_impacts = 5;
+  double impact_alpha = 1e-3;
+  // +1: an impact raises the signal (resistance, |Z|: a ball losing its contact); −1: it
+  // lowers it (conductance).
+  int impact_sign = +1;
 };
 
 struct Diagnosis {
@@ -83,6 +108,14 @@ struct Diagnosis {
   std::vector<std::string> detected;
   std::vector<std::string> faults;  // faults_of(detected)
   DiagnosisSettings settings;
+  // Against a baseline: its spectra (the run's band and segment); the impacts of the signal
+  // (beyond the baseline's extreme in the impact direction: a ball losing its load) and of
+  // the squared envelope in the band (above the baseline's largest: the strike's ringing),
+  // their thresholds and times [s from the first sample].
+  bool against_baseline = false;
+  Spectrum baseline_direct, baseline_envelope;
+  double impact_threshold = 0.0, envelope_impact_threshold = 0.0;
+  std::vector<double> impact_times_s, envelope_impact_times_s;
 };
 
 // The local floor around bin k: the median of the amplitudes within ±floor_bins, leaving
@@ -95,5 +128,25 @@ Peak find_peak(const Spectrum& s, double expected_hz, double tolerance);
 
 Diagnosis diagnose(std::span<const double> samples, double rate_hz, const BearingFrequencies& f,
                    const DiagnosisSettings& settings = {});
+
+// The start of each excursion beyond `threshold` (above it for sign +1, below for −1),
+// placed at the excursion's extreme sample [s from the first sample]. Non-finite samples
+// (an open circuit) are beyond any finite threshold on the side of an infinite resistance.
+std::vector<double> impact_times(std::span<const double> samples, double rate_hz, double threshold,
+                                 int sign = +1);
+
+// The impacts' timing against one line: the largest resultant over f in
+// f0 ± max(tolerance·f0, 1/span) in steps of a twentieth of 1/span, and its
+// Rayleigh probability (Zar's approximation).
+ImpactTiming impact_timing(std::span<const double> times_s, double expected_hz, double tolerance);
+
+// The diagnosis against a baseline (the same bearing, load and speed without the fault;
+// docs/model.md §11.3): the run's own diagnosis, the baseline's spectra taken with the
+// run's band and segment, each line's rise over them, and the impacts beyond the baseline's
+// extreme timed at each line; the status then follows the baseline rule.
+Diagnosis diagnose_against_baseline(std::span<const double> samples,
+                                    std::span<const double> baseline, double rate_hz,
+                                    const BearingFrequencies& f,
+                                    const DiagnosisSettings& settings = {});
 
 }  // namespace bearingsim::diagnosis

@@ -1750,13 +1750,16 @@ def diagnosis_html(run: Run) -> str:
     d = run.s("diagnosis")
     if not d:
         return ""
+    against = bool(d.get("baseline", {}).get("source"))
     head = ("<tr><th>line</th><th>spectrum</th><th>expected [Hz]</th><th>measured [Hz]</th>"
-            "<th>SNR [dB]</th><th>harmonics SNR [dB]</th><th>sidebands SNR [dB]</th><th>verdict</th></tr>")
+            "<th>SNR [dB]</th><th>harmonics SNR [dB]</th><th>sidebands SNR [dB]</th>"
+            + ("<th>rise over baseline [dB]</th><th>impacts timed (signal / envelope)</th>"
+               if against else "") + "<th>verdict</th></tr>")
     rows = []
     for name, v in d.get("lines", {}).items():
         if v.get("status") == "unresolved":
-            cells = [name, v.get("spectrum", ""), num(v["expected_hz"], 4), "", "", "", "",
-                     "unresolved: " + v.get("reason", "")]
+            cells = [name, v.get("spectrum", ""), num(v["expected_hz"], 4), "", "", "", ""] + (
+                ["", ""] if against else []) + ["unresolved: " + v.get("reason", "")]
         else:
             harm = ", ".join(f"{h['order']}x {num(h['snr_db'], 3)}" for h in v.get("harmonics", [])
                              if h.get("in_range"))
@@ -1764,15 +1767,24 @@ def diagnosis_html(run: Run) -> str:
             side = (f"−{num(sb['lower'].get('snr_db'), 3)} / +{num(sb['upper'].get('snr_db'), 3)}"
                     if sb else "")
             cells = [name, v.get("spectrum", ""), num(v["expected_hz"], 4), num(v.get("measured_hz"), 4),
-                     num(v.get("snr_db"), 3), harm, side,
-                     "detected" if v.get("detected") else "not detected"]
+                     num(v.get("snr_db"), 3), harm, side]
+            if against:
+                imp = v.get("impacts", {})
+                timed = " / ".join(
+                    f"{imp[k]['count']} at {num(imp[k]['frequency_hz'], 4)} Hz, r {num(imp[k]['resultant'], 2)}, "
+                    f"p {imp[k]['p_value']:.1e}" for k in ("signal", "envelope") if k in imp)
+                cells += [num(v.get("rise_db"), 3), timed]
+            verdict = "detected" if v.get("detected") else "not detected"
+            cells.append(verdict + (f" ({v['reason']})" if v.get("reason") and not v.get("detected") else ""))
         rows.append("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in cells) + "</tr>")
     rule = d.get("rule", {})
     return ("<h2>Diagnosis</h2><p>" + html.escape(
         f"Signal: {d.get('signal')} from {si(d.get('from_s'), 's')}, resolution "
         f"{si(d.get('resolution_hz'), 'Hz')}. Rule: {rule.get('text', '')} (threshold "
-        f"{rule.get('threshold_db')} dB, harmonic {rule.get('harmonic_threshold_db')} dB). Detected: "
-        + (", ".join(d.get("detected") or []) or "nothing") + ".")
+        f"{rule.get('threshold_db')} dB, harmonic {rule.get('harmonic_threshold_db')} dB)."
+        + (f" Baseline: {d['baseline']['source']}." if against else "")
+        + " Detected: " + (", ".join(d.get("detected") or []) or "nothing")
+        + ". Faults: " + (", ".join(f.replace("_", " ") for f in d.get("faults") or []) or "none") + ".")
         + "</p><table>" + head + "".join(rows) + "</table>")
 
 

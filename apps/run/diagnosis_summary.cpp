@@ -12,7 +12,7 @@ json peak_json(const diagnosis::Peak& p) {
           {"snr_db", p.snr_db},           {"in_range", true}};
 }
 
-json line_json(const diagnosis::LineResult& r) {
+json line_json(const diagnosis::LineResult& r, bool baseline) {
   json j = {
       {"expected_hz", r.spec.expected_hz},
       {"spectrum", r.spec.spectrum == diagnosis::SpectrumKind::direct ? "direct" : "envelope"},
@@ -32,6 +32,19 @@ json line_json(const diagnosis::LineResult& r) {
     harmonics.push_back(h);
   }
   j["harmonics"] = harmonics;
+  if (!r.reason.empty()) j["reason"] = r.reason;
+  if (baseline) {
+    j["rise_db"] = r.rise_db;
+    for (std::size_t i = 0; i < r.harmonic_rise_db.size() && i < j["harmonics"].size(); ++i)
+      j["harmonics"][i]["rise_db"] = r.harmonic_rise_db[i];
+    auto timing = [](const diagnosis::ImpactTiming& t) {
+      return json{{"count", t.impacts},
+                  {"resultant", t.resultant},
+                  {"frequency_hz", t.frequency_hz},
+                  {"p_value", t.p_value}};
+    };
+    j["impacts"] = {{"signal", timing(r.timing)}, {"envelope", timing(r.envelope_timing)}};
+  }
   if (r.spec.sideband_hz > 0.0)
     j["sidebands"] = {{"spacing_hz", r.spec.sideband_hz},
                       {"lower", peak_json(r.lower_sideband)},
@@ -59,11 +72,16 @@ json diagnosis_summary(std::span<const double> signal, double rate_hz,
                        const mechanics::KinematicFrequencies& kinematics,
                        const std::string& signal_name, const std::string& signal_unit,
                        double from_s, output::H5File* file,
-                       const diagnosis::DiagnosisSettings& settings) {
+                       const diagnosis::DiagnosisSettings& settings,
+                       const DiagnosisBaseline& baseline) {
+  const bool against = !baseline.samples.empty();
   const diagnosis::Diagnosis d =
-      diagnosis::diagnose(signal, rate_hz, bearing_frequencies(kinematics), settings);
+      against ? diagnosis::diagnose_against_baseline(signal, baseline.samples, rate_hz,
+                                                     bearing_frequencies(kinematics), settings)
+              : diagnosis::diagnose(signal, rate_hz, bearing_frequencies(kinematics), settings);
   json lines = json::object();
-  for (const diagnosis::LineResult& r : d.lines) lines[r.spec.name] = line_json(r);
+  for (const diagnosis::LineResult& r : d.lines)
+    lines[r.spec.name] = line_json(r, d.against_baseline);
   const auto& s = d.settings;
   json out = {
       {"signal", signal_name},
@@ -89,6 +107,26 @@ json diagnosis_summary(std::span<const double> signal, double rate_hz,
       {"lines", lines},
       {"detected", d.detected},
       {"faults", d.faults}};
+  if (d.against_baseline) {
+    out["baseline"] = {{"source", baseline.source},
+                       {"samples", baseline.samples.size()},
+                       {"impact_threshold", d.impact_threshold},
+                       {"impact_times_s", d.impact_times_s},
+                       {"envelope_impact_threshold", d.envelope_impact_threshold},
+                       {"envelope_impact_times_s", d.envelope_impact_times_s}};
+    out["rule"]["rise_db"] = s.rise_db;
+    out["rule"]["min_impacts"] = s.min_impacts;
+    out["rule"]["impact_alpha"] = s.impact_alpha;
+    out["rule"]["text"] =
+        "against the baseline: shaft is detected when it stands threshold_db above its floor "
+        "with a harmonic at harmonic_threshold_db and rose rise_db over the baseline's peak in "
+        "the same window; FTF, BPFO, BPFI, BSF, 2xBSF when at least min_impacts impacts (the "
+        "signal beyond the baseline's extreme) are timed at the line (Rayleigh test over "
+        "max(tolerance, one bin)) with probability below impact_alpha; unresolved as without a "
+        "baseline";
+  } else if (!baseline.problem.empty()) {
+    out["baseline"] = {{"problem", baseline.problem}};
+  }
   if (file && !d.direct.empty()) {
     write_spectrum(*file, "/observables/diagnosis/welch", d.direct, signal_unit);
     if (!d.envelope.empty())

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -192,6 +193,44 @@ output::RunFolder claim_output_folder(const Scene& scene, const RunOptions& opti
   return folder;
 }
 
+// Whether the scene holds anything its healthy twin leaves out (docs/model.md §11.3).
+bool has_faults(const Scene& scene) {
+  return !scene.defects().empty() || scene.number("load.unbalance") != 0.0 ||
+         scene.number("load.sine_Fr") != 0.0 || scene.number("load.sine_Fx") != 0.0 ||
+         !scene.number_list("load.table").empty();
+}
+
+// The same bearing, load, speed, packing and time step without defects and abnormal loads.
+Scene healthy_twin(const Scene& scene) {
+  Scene twin = scene;
+  twin.remove_defects();
+  for (const char* key : {"load.unbalance", "load.sine_Fr", "load.sine_Fx"}) twin.set(key, 0.0);
+  twin.set("load.table", std::vector<double>{});
+  twin.set("diagnosis.baseline", std::string("none"));
+  return twin;
+}
+
+// diagnosis.baseline = "healthy_twin": the twin runs first, into OUT/healthy_twin, and is the
+// diagnosis's baseline; its wall time [s] goes to `twin_s`.
+RunOptions with_healthy_twin(const Scene& scene, const RunOptions& options, double& twin_s) {
+  RunOptions out = options;
+  if (options.baseline_dir || scene.string("diagnosis.baseline") != "healthy_twin" ||
+      !has_faults(scene))
+    return out;
+  const auto start = Clock::now();
+  RunOptions twin;
+  twin.out_dir = options.out_dir / "healthy_twin";
+  twin.quiet = options.quiet;
+  twin.overwrite = true;
+  if (!options.quiet)
+    std::fprintf(stderr, "bearingsim: the healthy twin first (diagnosis.baseline), into %s\n",
+                 twin.out_dir.string().c_str());
+  const RunOutcome outcome = run_scene(healthy_twin(scene), twin);
+  twin_s = seconds_since(start);
+  if (outcome.status == "complete") out.baseline_dir = twin.out_dir;
+  return out;
+}
+
 int exit_code_of(const LoopResult& r) {
   return r.status == "complete"      ? exit_ok
          : r.status == "interrupted" ? exit_interrupted
@@ -212,21 +251,23 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   RunPlan plan = plan_run(scene);
   RunParts parts = build_run(plan, options.quiet);
   const output::RunFolder folder = claim_output_folder(scene, options);
+  double twin_s = 0.0;
+  const RunOptions run_options = with_healthy_twin(scene, options, twin_s);
   RunSchedule schedule = RunSchedule::for_plan(plan);
   Recorder recorder(options.out_dir / "results.h5", scene, plan, *parts.model,
                     schedule.frame_interval_s());
   std::optional<ElectricalSampler> sampler;
-  if (parts.circuit) sampler.emplace(*parts.circuit, plan, options);
+  if (parts.circuit) sampler.emplace(*parts.circuit, plan, run_options);
   Summarisers summarisers = make_summarisers(plan, *parts.model, parts.circuit.get());
 
   RunLoop loop(plan, schedule, parts, recorder, summarisers, sampler ? &*sampler : nullptr,
-               options);
+               run_options);
   const LoopResult result = loop.run();
 
   json summary;
   const SummaryInputs inputs{scene,
                              plan,
-                             options,
+                             run_options,
                              *parts.model,
                              *parts.integrator,
                              parts.circuit.get(),
@@ -245,6 +286,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
       {"steps_per_s", result.loop_s > 0 ? steps / result.loop_s : 0.0},
       {"element_steps_per_s",
        result.loop_s > 0 ? double(element_count(*parts.model)) * steps / result.loop_s : 0.0}};
+  if (twin_s > 0.0) summary["timing"]["healthy_twin_s"] = twin_s;
   summary["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
   summary["output"] = recorder.finish(result.status, result.error);
   output::write_json_atomically(options.out_dir / "summary.json", summary);

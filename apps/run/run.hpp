@@ -24,6 +24,9 @@ struct RunOptions {
   // Called with the fraction of the run done, at most every 0.1 s, also when quiet (the
   // Python package's progress callback).
   std::function<void(double fraction)> on_progress;
+  // The diagnosis's baseline (docs/model.md §11.3): an earlier run's folder at the same
+  // load and speed (the CLI's --baseline), or the healthy twin the run made first.
+  std::optional<std::filesystem::path> baseline_dir;
 };
 
 // Exit codes of the CLI.

@@ -1,12 +1,35 @@
 #include "run/run_command.hpp"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "output/run_folder.hpp"
 #include "run/memory_estimate.hpp"
 #include "run/setup.hpp"
 
 namespace bearingsim::app {
+namespace {
+
+// A baseline is the same bearing at the same load and speed, sampled alike: its folder holds
+// a run's results.h5 and scene.toml, and those keys agree (else exit 2, nothing written).
+void check_baseline(const std::filesystem::path& dir, const Scene& scene) {
+  const std::string where = "--baseline " + dir.string();
+  for (const char* file : {"results.h5", "scene.toml"})
+    if (!std::filesystem::is_regular_file(dir / file))
+      throw SceneError(where + ": no " + file + " (the folder of an earlier run)");
+  const Scene base = Scene::from_file(dir / "scene.toml");
+  for (const char* key : {"shaft.speed", "load.Fr", "load.Fx", "electrical.sample_rate"})
+    if (base.number(key) != scene.number(key))
+      throw SceneError(where + ": its " + key + " = " + std::to_string(base.number(key)) +
+                       ", this scene's " + std::to_string(scene.number(key)) +
+                       " (a baseline runs at the same load and speed)");
+  for (const char* key : {"bearing.name", "electrical.model"})
+    if (base.string(key) != scene.string(key))
+      throw SceneError(where + ": its " + key + " = " + base.string(key) + ", this scene's " +
+                       scene.string(key));
+}
+
+}  // namespace
 
 RunOutcome run_request(const RunRequest& request) {
   const Scene scene = Scene::load(request.scene_path, request.overrides);
@@ -14,6 +37,7 @@ RunOutcome run_request(const RunRequest& request) {
   output::check_run_folder(request.options.out_dir, request.options.overwrite, "--out");
   if (request.options.netlists_dir)
     output::check_output_folder(*request.options.netlists_dir, "--netlists");
+  if (request.options.baseline_dir) check_baseline(*request.options.baseline_dir, scene);
   return run_scene(scene, request.options);
 }
 

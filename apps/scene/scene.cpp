@@ -689,6 +689,42 @@ std::vector<KeySpec> make_keys() {
        {},
        in_closed(1, 100)},
 
+      {"diagnosis.baseline",
+       K::string,
+       "\"none\"",
+       "-",
+       "What the diagnosis compares the run with (docs/model.md §11.3): none = each line judged "
+       "by its height above its own floor; healthy_twin = the same scene without its defects and "
+       "abnormal loads (unbalance, sine, table), run first into OUT/healthy_twin: the shaft line "
+       "must also rise diagnosis.rise_db over the twin, and a defect's line is found by the "
+       "impacts beyond anything the twin showed, timed at it. The CLI's --baseline DIR (an "
+       "earlier run at the same load and speed) takes its place.",
+       {"none", "healthy_twin"}},
+      {"diagnosis.rise_db",
+       K::number,
+       "6.0",
+       "dB",
+       "Against a baseline: the rise over it the shaft line needs besides its 10 dB above its "
+       "floor.",
+       {},
+       at_least(0)},
+      {"diagnosis.min_impacts",
+       K::integer,
+       "5",
+       "-",
+       "Against a baseline: the fewest impacts (excursions beyond the baseline's extreme) that can "
+       "name a defect's line.",
+       {},
+       in_closed(2, 1000000)},
+      {"diagnosis.impact_alpha",
+       K::number,
+       "0.001",
+       "-",
+       "Against a baseline: a defect's line is detected when the Rayleigh probability that the "
+       "impacts' timing at it is chance is below this.",
+       {},
+       in_open_closed(0, 1)},
+
       {"output.interval",
        K::number,
        "0.0001",

@@ -108,6 +108,8 @@ class Scene {
   bool is_set(const std::string& key) const { return values_.count(key) > 0; }
   // The [[defects]] entries, in the scene's order.
   const std::vector<SceneTable>& defects() const { return defects_; }
+  // The scene without its [[defects]] (a diagnosis baseline's healthy twin).
+  void remove_defects() { defects_.clear(); }
 
   const std::string& origin() const { return origin_; }
   const std::string& text() const { return text_; }  // as read, before overrides

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -248,6 +250,130 @@ TEST(Diagnosis, NoHarmonicNoDetection) {
   const LineResult& bpfo = line(d, "BPFO");
   EXPECT_GE(bpfo.fundamental.snr_db, s.threshold_db);  // the line is there
   EXPECT_FALSE(bpfo.detected());                       // but unconfirmed
+}
+
+}  // namespace
+}  // namespace bearingsim::diagnosis
+
+namespace bearingsim::diagnosis {
+namespace {
+
+// A healthy bearing of the physical models, schematically: the loaded balls change at BPFO
+// (varying compliance) as a two-level square wave, with noise whose strength follows it.
+// The impacts a spall adds: a ball losing its load raises the resistance for ~0.15 ms.
+std::vector<double> varying_compliance(std::size_t n, unsigned seed) {
+  std::vector<double> x = noise(n, 1.0, seed);
+  const double bpfo = f6208().bpfo_hz;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool more_balls = std::sin(2 * pi * bpfo * double(i) / rate) > 0.0;
+    x[i] = (more_balls ? 62.0 : 68.0) + (more_balls ? 1.5 : 0.8) * x[i];
+  }
+  return x;
+}
+
+void add_contact_losses(std::vector<double>& x, double f_impact, double height, double first_s,
+                        std::function<bool(double)> in_load_zone) {
+  const double duration = double(x.size()) / rate;
+  for (double t0 = first_s; t0 < duration; t0 += 1.0 / f_impact) {
+    if (!in_load_zone(t0)) continue;
+    const auto first = std::size_t(t0 * rate);
+    for (std::size_t i = first; i < std::min(x.size(), first + 8); ++i) x[i] += height;
+  }
+}
+
+TEST(ImpactTiming, ExcursionsAreTimedAtTheirExtremeAndOpenSamplesAreBeyond) {
+  std::vector<double> x(100, 1.0);
+  x[10] = 3.0, x[11] = 5.0, x[12] = 2.5;  // one excursion, its extreme at 11
+  x[40] = std::numeric_limits<double>::infinity();
+  x[70] = std::numeric_limits<double>::quiet_NaN();
+  x[90] = 0.2;  // below: only an impact of the conductance's kind
+  const auto up = impact_times(x, 1000.0, 2.0, +1);
+  ASSERT_EQ(up.size(), 3u);
+  EXPECT_DOUBLE_EQ(up[0], 0.011);
+  EXPECT_DOUBLE_EQ(up[1], 0.040);
+  EXPECT_DOUBLE_EQ(up[2], 0.070);
+  const auto down = impact_times(x, 1000.0, 0.5, -1);
+  ASSERT_EQ(down.size(), 1u);
+  EXPECT_DOUBLE_EQ(down[0], 0.090);
+}
+
+TEST(ImpactTiming, PeriodicImpactsWithMissingBeatsLockAndRandomOnesHoldTheirProbability) {
+  // Impacts on every third beat of 432.6 Hz (a spall through the load zone now and then):
+  // all in phase, r = 1; Zar's p for N = 10 and R = N: exp(√(1 + 4N) − (1 + 2N)).
+  std::vector<double> t;
+  for (int k = 0; k < 10; ++k) t.push_back(0.003 + 3.0 * k / 432.6);
+  const ImpactTiming locked = impact_timing(t, 0.99 * 432.6, 0.02);
+  EXPECT_NEAR(locked.resultant, 1.0, 1e-3);
+  EXPECT_NEAR(locked.frequency_hz, 432.6, 0.5);
+  // p of the scan: Zar's p at one frequency, times Davies' factor for the scanned window.
+  const double p_one = std::exp(std::sqrt(41.0) - 21.0);
+  const double span = t.back() - t.front();
+  const double scanned = 2.0 * std::max(0.02 * 0.99 * 432.6, 1.0 / span) * span;
+  EXPECT_NEAR(locked.p_value,
+              p_one * (1.0 + std::sqrt(pi / 3.0) * scanned * std::sqrt(-std::log(p_one))),
+              0.05 * locked.p_value);
+  // Uniform random times: a calibrated p is below 0.01 in about 1 % of the draws (within
+  // half of it: Zar's p and Davies' bound are approximations for 10 impacts),
+  // whatever the scan (without Davies' factor: 5.6 % at 0.1 s, 12 % at 0.3 s).
+  std::mt19937 gen(5);
+  for (double duration : {0.1, 0.3}) {
+    std::uniform_real_distribution<double> u(0.0, duration);
+    int below = 0;
+    const int draws = 4000;
+    for (int i = 0; i < draws; ++i) {
+      std::vector<double> r(10);
+      for (double& v : r) v = u(gen);
+      std::sort(r.begin(), r.end());
+      below += impact_timing(r, 432.6, 0.02).p_value < 0.01;
+    }
+    EXPECT_LE(double(below) / draws, 0.015) << duration << " s";
+    EXPECT_GE(double(below) / draws, 0.003) << duration << " s";
+  }
+}
+
+TEST(Baseline, HealthyAgainstAnotherHealthyRecordDetectsNothing) {
+  // The square wave at BPFO stands in the plain rule; against a baseline of the same
+  // bearing (another noise record) nothing rises and nothing strikes.
+  for (unsigned seed : {21u, 22u, 23u}) {
+    const std::vector<double> x = varying_compliance(5000, seed);
+    const std::vector<double> base = varying_compliance(5000, seed + 100);
+    const Diagnosis d = diagnose_against_baseline(x, base, rate, f6208());
+    EXPECT_TRUE(d.against_baseline);
+    EXPECT_TRUE(d.detected.empty()) << "seed " << seed << ": " << d.detected.front();
+  }
+}
+
+TEST(Baseline, ContactLossesInTheLoadZoneAreBpfiNotTheVaryingComplianceBpfo) {
+  // An inner-race spall meets a loaded ball only while the shaft carries it through the
+  // load zone (half of each turn): 0.1 s, ~20 impacts at BPFI.
+  const BearingFrequencies f = f6208();
+  std::vector<double> x = varying_compliance(5000, 31);
+  add_contact_losses(x, f.bpfi_hz, 15.0, 0.0011,
+                     [&](double t) { return std::cos(2 * pi * f.shaft_hz * t) > 0.0; });
+  const Diagnosis d = diagnose_against_baseline(x, varying_compliance(5000, 131), rate, f);
+  EXPECT_EQ(d.detected, std::vector<std::string>{"BPFI"});
+  EXPECT_EQ(d.faults, std::vector<std::string>{"inner_race"});
+  const LineResult& bpfi = line(d, "BPFI");
+  EXPECT_NEAR(bpfi.timing.frequency_hz, f.bpfi_hz, 0.02 * f.bpfi_hz);
+  EXPECT_LT(bpfi.timing.p_value, 0.5 * d.settings.impact_alpha);
+  // The impacts come in the half turn of the load zone: timed at the shaft frequency too.
+  EXPECT_GT(impact_timing(d.impact_times_s, f.shaft_hz, 0.02).resultant, 0.5);
+}
+
+TEST(Baseline, ARotatingLoadIsTheShaftLineThatRoseOverTheBaseline) {
+  // R modulated by ±10 % at the shaft frequency (a load turning with the shaft), R ∝ 1/(1 +
+  // a·cos) giving the harmonic; its noise lifted with it beyond the baseline's range.
+  const BearingFrequencies f = f6208();
+  std::vector<double> x = varying_compliance(5000, 41);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] *= 1.0 / (1.0 + 0.1 * std::cos(2 * pi * f.shaft_hz * double(i) / rate));
+  const Diagnosis d = diagnose_against_baseline(x, varying_compliance(5000, 141), rate, f);
+  EXPECT_EQ(d.detected, std::vector<std::string>{"shaft"});
+  EXPECT_GE(line(d, "shaft").rise_db, d.settings.rise_db);
+  // The excursions of the noise the rotating load lifts beyond the baseline's range come
+  // at the shaft's phase: timed at the shaft, they name no defect.
+  EXPECT_GT(impact_timing(d.impact_times_s, f.shaft_hz, 0.02).resultant,
+            line(d, "BPFO").timing.resultant);
 }
 
 }  // namespace
