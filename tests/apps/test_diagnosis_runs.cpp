@@ -147,3 +147,18 @@ TEST(DiagnosisRuns, BallSpallIsTheBallAtTwiceItsSpinFrequency) {
   EXPECT_NEAR(line["expected_hz"].get<double>(), 2 * bsf, 1e-6 * bsf);
   EXPECT_NEAR(timed_hz(line), 2 * bsf, 0.02 * 2 * bsf);
 }
+
+TEST(DiagnosisRuns, AnotherBearingAndSpeedWithoutTuning) {
+  // The same spall in the catalogue's 6308 (8 balls, rings 1.8 times larger) at 300 rad/s
+  // and 8 kN: BPFO of its own kinematics, from its own healthy twin. (The 6205 at 800 rad/s
+  // and 3 kN does not show this spall: docs/studies.md.)
+  const json s = run("6308", kScenes +
+                                 "6208_defect_outer.toml --set bearing.name=6308 "
+                                 "--set shaft.speed=300 --set load.Fr=-8000" +
+                                 kShort);
+  const json& bpfo = s["diagnosis"]["lines"]["BPFO"];
+  EXPECT_DOUBLE_EQ(bpfo["expected_hz"].get<double>(), s["kinematics"]["bpfo_hz"].get<double>());
+  EXPECT_EQ(detected(s), std::vector<std::string>{"BPFO"});
+  EXPECT_NEAR(timed_hz(bpfo), bpfo["expected_hz"].get<double>(),
+              0.02 * bpfo["expected_hz"].get<double>());
+}
