@@ -796,6 +796,45 @@ def _draw_model(a, st: dict, g: dict, window, detail: bool, lw_of) -> None:
         a.set_ylim(cy - half, cy + half)
 
 
+def _draw_defects(ax, run: Run, st: dict, shaft_xy, shaft_angle: float) -> None:
+    """The scene's [[defects]] (docs/model.md §10) in red on the full view: a race spall as
+    its arc on the race (the inner one turned with the shaft to the frame drawn), a ball
+    spall as a ring round its ball."""
+    defects = run.scene.get("defects") or []
+    if not defects:
+        return
+    mm = 1e3
+    Fx = float(run.key("load.Fx", 0.0) or 0.0)
+    Fr = float(run.Fr or 0.0)
+    load_dir = math.atan2(Fr, Fx) if (Fx or Fr) else -math.pi / 2
+    outer_race = float(np.min(np.hypot(*st["outer_xy"].T) - st["outer_r"])) * mm
+    sx, sy = shaft_xy
+    inner_race = float(np.max(np.hypot(*(st["inner_xy"] * mm - [sx, sy]).T) + st["inner_r"] * mm))
+    for d in defects:
+        kind = d.get("kind", "")
+        psi = math.radians(float(d.get("angle_deg", 0.0)))
+        if kind in ("outer_race_spall", "inner_race_spall"):
+            inner = kind == "inner_race_spall"
+            R = inner_race if inner else outer_race
+            ox, oy = (sx, sy) if inner else (0.0, 0.0)
+            centre = load_dir + psi + (shaft_angle if inner else 0.0)
+            half = 0.5 * float(d.get("width_m", 1e-3)) * mm / R
+            th = np.linspace(centre - half, centre + half, 24)
+            ax.plot(ox + R * np.cos(th), oy + R * np.sin(th), color="red", lw=4,
+                    solid_capstyle="butt", zorder=9)
+            ax.annotate(kind.replace("_", " "), xy=(ox + R * math.cos(centre), oy + R * math.sin(centre)),
+                        xytext=(10, -14 if math.sin(centre) < 0 else 10), textcoords="offset points",
+                        color="red", fontsize=8, zorder=9)
+        elif kind == "ball_spall" and st.get("balls") is not None:
+            k = int(d.get("ball", 0))
+            if 0 <= k < len(st["balls"]):
+                bx, by = st["balls"][k] * mm
+                rb = float(run.geometry().get("ball_radius", 0.005)) * mm
+                ax.add_patch(plt.Circle((bx, by), 1.15 * rb, fill=False, ec="red", lw=2, zorder=9))
+                ax.annotate(f"ball spall (ball {k})", xy=(bx, by), xytext=(12, 12),
+                            textcoords="offset points", color="red", fontsize=8, zorder=9)
+
+
 def fig_model(run: Run, figs: Figures):
     st = _last_frame_state(run)
     if st is None:
@@ -886,6 +925,7 @@ def fig_model(run: Run, figs: Figures):
                 bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.8))
     ax.add_patch(Rectangle((cx - half, cy - half), 2 * half, 2 * half, fill=False, ec="k",
                            lw=0.9, ls="--", zorder=6))
+    _draw_defects(ax, run, st, (sx, sy), ang)
     ax.set_title(f"DEM model at t = {si(st['t'], 's')}")
     az.set_title(f"Zoom on the most loaded ball, {focus}" + (
         f" (Q = {num(st['ball_load'][focus])} N)" if st["ball_load"] is not None else ""))

@@ -192,6 +192,21 @@ void read_abnormal_loads(const Scene& scene, mechanics::Drive& d) {
   }
 }
 
+// A crack's segment in the world frame at t = 0 (docs/model.md §10.3): its centre at ψ from
+// the load direction, below_surface into the ring from its race, turned orientation from
+// the race's tangent.
+mechanics::BondCut crack_cut(const DefectPlan& d, const RunPlan& plan) {
+  const mechanics::BearingGeometry& g = plan.bearing.geometry;
+  const bool outer = d.race == mechanics::outer_race;
+  const double race = outer ? g.effective_outer_race_radius() : g.inner_race_radius;
+  const double r = outer ? race + d.below_surface : race - d.below_surface;
+  const double psi = plan.bearing.drive.load_direction() + d.angle;
+  const double cx = r * std::cos(psi), cy = r * std::sin(psi);
+  const double along = psi + 0.5 * pi + d.orientation;  // the tangent, turned
+  const double hx = 0.5 * d.length * std::cos(along), hy = 0.5 * d.length * std::sin(along);
+  return {cx - hx, cy - hy, cx + hx, cy + hy};
+}
+
 // The [[defects]] entries, each checked against the bearing it is cut into (the key
 // table has checked each value on its own).
 std::vector<DefectPlan> read_defects(const Scene& scene, const RunPlan& plan) {
@@ -218,9 +233,8 @@ std::vector<DefectPlan> read_defects(const Scene& scene, const RunPlan& plan) {
               at + "below_surface_m",
               "puts the crack outside its ring (ring thickness " + num(thickness) + " m)",
               d.below_surface);
-      throw SceneError(at +
-                       "kind = \"crack\": not available yet (bond breaking below a race is "
-                       "not built)");
+      out.push_back(d);
+      continue;
     }
     if (d.kind == "ball_spall") {
       d.ball = int(entry.integer("ball"));
@@ -627,9 +641,11 @@ RunPlan plan_run(const Scene& scene) {
   plan.defects = read_defects(scene, plan);
   // Ball spalls are the model's (they turn with their ball); race spalls are cut into the
   // packings (make_ring_packings).
-  for (const DefectPlan& d : plan.defects)
+  for (const DefectPlan& d : plan.defects) {
     if (d.kind == "ball_spall")
       plan.bearing.ball_spalls.push_back({d.ball, d.angle, d.width, d.depth});
+    if (d.kind == "crack") plan.elastic_settings.cracks.push_back(crack_cut(d, plan));
+  }
   return plan;
 }
 

@@ -76,6 +76,7 @@ ElasticBearing::ElasticBearing(const ElasticBearingConfig& config,
   bs.bond_damping_ratio = el.bond_damping_ratio;
   bs.global_damping = el.global_damping;
   bs.threads = el.threads;
+  bs.cuts = el.cracks;
   const Packing outer_and_housing = without_unbonded(outer_and_housing_in, bs, unbonded_dropped_);
   const Packing inner_ring = without_unbonded(inner_ring_in, bs, unbonded_dropped_);
 

@@ -76,6 +76,7 @@ struct ElasticSettings {
   double clamp_half_width = 0.3490658503988659;  // 20°
   int threads = 0;                               // OpenMP threads; 0 = the OpenMP default
   bool stress = false;                           // Love–Weber stress at output times
+  std::vector<BondCut> cracks;                   // world frame at t = 0 (docs/model.md §10.3)
 };
 
 struct ElasticBearingConfig {

@@ -71,6 +71,17 @@ std::vector<std::pair<int, int>> touching_pairs(const Packing& p, double max_gap
 
 }  // namespace
 
+bool crosses(const BondCut& cut, double ax, double ay, double bx, double by) {
+  auto side = [](double px, double py, double qx, double qy, double rx, double ry) {
+    return (qx - px) * (ry - py) - (qy - py) * (rx - px);
+  };
+  const double d1 = side(cut.x0, cut.y0, cut.x1, cut.y1, ax, ay);
+  const double d2 = side(cut.x0, cut.y0, cut.x1, cut.y1, bx, by);
+  const double d3 = side(ax, ay, bx, by, cut.x0, cut.y0);
+  const double d4 = side(ax, ay, bx, by, cut.x1, cut.y1);
+  return d1 * d2 < 0.0 && d3 * d4 < 0.0;
+}
+
 BondedBody::BondedBody(const Packing& packing, const BondedBodySettings& settings)
     : settings_(settings) {
   const std::size_t n = packing.size();
@@ -110,7 +121,15 @@ BondedBody::BondedBody(const Packing& packing, const BondedBodySettings& setting
     inv_j_[i] = 1.0 / inertia_[i];
   }
 
-  const auto pairs = touching_pairs(packing, settings.bond_tolerance * mean_radius_);
+  auto pairs = touching_pairs(packing, settings.bond_tolerance * mean_radius_);
+  if (!settings.cuts.empty())
+    std::erase_if(pairs, [&](const std::pair<int, int>& pair) {
+      for (const BondCut& cut : settings.cuts)
+        if (crosses(cut, packing.x[pair.first], packing.y[pair.first], packing.x[pair.second],
+                    packing.y[pair.second]))
+          return true;
+      return false;
+    });
   const std::size_t nb = pairs.size();
   bond_i_.resize(nb);
   bond_j_.resize(nb);

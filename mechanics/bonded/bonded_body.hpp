@@ -36,6 +36,16 @@
 
 namespace bearingsim::mechanics {
 
+// A straight cut through the body (a crack, docs/model.md §10.3): the bonds whose centre
+// line crosses the segment (x0, y0)–(x1, y1) [m] are not made.
+struct BondCut {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+};
+
+// Whether the segment from (ax, ay) to (bx, by) crosses the cut (proper crossing: the two
+// segments' ends lie strictly on opposite sides of each other's line).
+bool crosses(const BondCut& cut, double ax, double ay, double bx, double by);
+
 struct BondedBodySettings {
   double youngs_modulus = 505e9;  // Eµ of the beams [Pa] (the paper's calibrated value)
   double radius_ratio = 0.5;      // rµ: beam height h = rµ·(ai + aj)/2
@@ -54,7 +64,8 @@ struct BondedBodySettings {
   // Mass-proportional damping on the absolute velocities [1/s] (force −c·m·v, torque
   // −c·J·ω): for quasi-static relaxation only (it damps rigid motion too). 0 = off.
   double global_damping = 0.0;
-  int threads = 0;  // OpenMP threads for the force loop; 0 = the OpenMP default
+  int threads = 0;            // OpenMP threads for the force loop; 0 = the OpenMP default
+  std::vector<BondCut> cuts;  // cracks: no bond across them
 };
 
 struct BondedEnergy {

@@ -45,6 +45,8 @@ TEST(Defects, BadInputExitsWithTwoNamingTheKey) {
        "2\n",
        "defects[1].ball"},
       {"nokind", "[[defects]]\nwidth_m = 1e-3\n", "defects[0].kind"},
+      // A crack breaks bonds: rigid rings have none.
+      {"crack_rigid", "[[defects]]\nkind = \"crack\"\n", "defects[0].kind"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);

@@ -223,3 +223,48 @@ TEST(BondedBody, DeterministicAcrossRunsAndThreads) {
 
 }  // namespace
 }  // namespace bearingsim::mechanics
+
+namespace bearingsim::mechanics {
+namespace {
+
+// A crack (docs/model.md §10.3): a cut across the chain between disks 4 and 5 leaves two
+// bodies. Clamped at disk 0 and pulled at disk 9 with P, the free piece 5..9 carries no
+// load back to the clamp: its centre of mass accelerates as a free body, P/(5m) (velocity
+// Verlet integrates a constant force exactly), while the clamped piece does not move.
+TEST(BondedBody, ACutChainIsTwoBodiesAndItsFreePieceAcceleratesFreely) {
+  const double a = 1e-4;
+  BondedBodySettings s = steel();
+  s.cuts = {{9.0 * a, -a, 9.0 * a, a}};
+  BondedBody body(chain(10, a), s);
+  EXPECT_EQ(body.bond_count(), 8u);
+  EXPECT_EQ(body.bonds_of(4), 1u);
+  EXPECT_EQ(body.bonds_of(5), 1u);
+  // A cut that misses the bonds (beyond the chain's end, or parallel to it) cuts none.
+  s.cuts = {{30.0 * a, -a, 30.0 * a, a}, {0.0, 2.0 * a, 18.0 * a, 2.0 * a}};
+  EXPECT_EQ(BondedBody(chain(10, a), s).bond_count(), 9u);
+
+  body.clamp(0);
+  const double P = 1.0;
+  body.set_external_load(9, P, 0.0, 0.0);
+  body.set_time_step(0.5 * body.critical_time_step());
+  const long long steps = 2000;
+  body.run(steps);
+  const double t = double(steps) * body.time_step();
+  const double m = 7800.0 * kPi * a * a * s.depth;
+  double com = 0.0;
+  for (int k = 5; k < 10; ++k) com += body.x()[k] / 5.0;
+  const double com0 = 2.0 * a * 7.0;
+  EXPECT_NEAR(com - com0, P * t * t / (2.0 * 5.0 * m), 1e-9 * P * t * t / m);
+  for (int k = 1; k < 5; ++k) EXPECT_NEAR(body.x()[k], 2.0 * a * k, 1e-15) << k;
+}
+
+TEST(BondedBody, CrossingIsProperAndSymmetric) {
+  const BondCut cut{0.0, -1.0, 0.0, 1.0};
+  EXPECT_TRUE(crosses(cut, -1.0, 0.0, 1.0, 0.5));
+  EXPECT_TRUE(crosses(cut, 1.0, 0.5, -1.0, 0.0));
+  EXPECT_FALSE(crosses(cut, -1.0, 2.0, 1.0, 2.0));  // beyond the cut's end
+  EXPECT_FALSE(crosses(cut, 0.5, 0.0, 1.0, 0.0));   // on one side
+}
+
+}  // namespace
+}  // namespace bearingsim::mechanics
