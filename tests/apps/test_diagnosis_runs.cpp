@@ -1,10 +1,16 @@
 // The diagnosis of whole runs (docs/studies.md, "Diagnosis"): 6208 rigid, Fr = −6 kN,
 // 500 rad/s, the physical models, 0.1 s (the shipped 0.3 s scenes shortened; the inner-race
-// spall whole), each against its healthy twin (diagnosis.baseline = "healthy_twin", which
-// the defect scenes set). The expected lines are the kinematic frequencies of the bearing's
+// spall whole), each against its healthy twin. The inner-race spall and the 6308 make their
+// twin (diagnosis.baseline = "healthy_twin", which the defect scenes set); the others share
+// one healthy run of the same bearing, load, speed and packing as --baseline (the twin they
+// would make, once). The expected lines are the kinematic frequencies of the bearing's
 // geometry, not numbers fitted to these runs.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -24,8 +30,8 @@ const std::string kScenes = std::string(BEARINGSIM_TEST_DATA_DIR) + "/scenes/";
 const std::string kShort = " --set time.duration=0.1";
 // The defect scenes' long-run settings for a scene without defects.
 const std::string kLongRun =
-    " --set time.dt=5e-8 --set output.interval=0.001 --set effects.micro_contacts=false "
-    "--set output.snapshots=[]";
+    " --set scene.models=physical --set time.dt=5e-8 --set output.interval=0.001 "
+    "--set effects.micro_contacts=false --set output.snapshots=[]";
 
 json summary_of(const fs::path& out) {
   std::ifstream in(out / "summary.json");
@@ -40,6 +46,36 @@ json run(const std::string& name, const std::string& args) {
   fs::remove_all(out);
   return s;
 }
+
+// The healthy 6208 of the defect scenes (6 kN, 500 rad/s, their packing), 0.1 s: made once
+// for the test processes (ctest runs each test in its own, some at once), under a lock, for
+// this build of the CLI (the folder is named by its modification time).
+const fs::path& shared_healthy_run() {
+  static const fs::path dir = [] {
+    const auto built = fs::last_write_time(BEARINGSIM_CLI).time_since_epoch().count();
+    const fs::path out =
+        fs::temp_directory_path() / ("bearingsim_diagnosis_healthy_6208_" + std::to_string(built));
+    const fs::path lock = fs::temp_directory_path() / "bearingsim_diagnosis_healthy_6208.lock";
+    const int fd = ::open(lock.c_str(), O_CREAT | O_RDWR, 0644);
+    ::flock(fd, LOCK_EX);
+    bool complete = false;
+    if (fs::exists(out / "summary.json")) {
+      std::ifstream in(out / "summary.json");
+      complete = json::parse(in, nullptr, false).value("status", "") == "complete";
+    }
+    if (!complete) {
+      const auto r = cli("run " + kScenes + "6208_rigid_dynamic.toml" + kLongRun + kShort +
+                         " --quiet --overwrite --out " + out.string());
+      EXPECT_EQ(r.code, 0) << r.err;
+    }
+    ::flock(fd, LOCK_UN);
+    ::close(fd);
+    return out;
+  }();
+  return dir;
+}
+
+const std::string kAgainstHealthy = " --baseline ";
 
 std::vector<std::string> detected(const json& s) {
   return s["diagnosis"]["detected"].get<std::vector<std::string>>();
@@ -65,13 +101,9 @@ TEST(DiagnosisRuns, HealthyAgainstAnotherPackingDetectsNothing) {
   // baseline. The varying-compliance BPFO line stands in both (the plain rule would call it
   // an outer-race fault: HealthyPhysicalBearingShowsTheVaryingComplianceLineAtBpfo), but
   // nothing rises and nothing strikes.
-  const fs::path base = fresh_dir("diagnosis_healthy_seed1");
-  const auto r = cli("run " + kScenes + "6208_rigid_dynamic.toml" + kLongRun + kShort +
-                     " --quiet --out " + base.string());
-  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path& base = shared_healthy_run();
   const json s = run("healthy_seed2", kScenes + "6208_rigid_dynamic.toml" + kLongRun + kShort +
                                           " --set rings.seed=2 --baseline " + base.string());
-  fs::remove_all(base);
   EXPECT_EQ(s["diagnosis"]["baseline"]["source"], base.string());
   EXPECT_TRUE(detected(s).empty()) << s["diagnosis"]["detected"];
   EXPECT_TRUE(faults(s).empty()) << s["diagnosis"]["faults"];
@@ -84,7 +116,10 @@ TEST(DiagnosisRuns, HealthyAgainstAnotherPackingDetectsNothing) {
 // BPFO = Z·f_cage without any defect. The plain rule (no baseline) calls it a fault; that is
 // why the defect scenes diagnose against their healthy twin (docs/studies.md).
 TEST(DiagnosisRuns, HealthyPhysicalBearingShowsTheVaryingComplianceLineAtBpfo) {
-  const json s = run("healthy_physical", kScenes + "6208_rigid_dynamic.toml" + kLongRun + kShort);
+  // The shared healthy run, diagnosed by the plain rule (it has no baseline).
+  std::ifstream in(shared_healthy_run() / "summary.json");
+  const json s = json::parse(in);
+  EXPECT_FALSE(s["diagnosis"].contains("baseline"));
   const json& bpfo = s["diagnosis"]["lines"]["BPFO"];
   EXPECT_NEAR(bpfo["expected_hz"].get<double>(), 283.6, 0.05);
   EXPECT_NEAR(bpfo["measured_hz"].get<double>(), 283.6, 0.02 * 283.6);
@@ -95,10 +130,8 @@ TEST(DiagnosisRuns, HealthyPhysicalBearingShowsTheVaryingComplianceLineAtBpfo) {
 }
 
 TEST(DiagnosisRuns, OuterRaceSpallIsBpfoWithinTwoPercent) {
-  const json s = run("outer", kScenes + "6208_defect_outer.toml" + kShort);
-  EXPECT_EQ(s["diagnosis"]["baseline"]["source"].get<std::string>().find("healthy_twin") !=
-                std::string::npos,
-            true);
+  const json s = run("outer", kScenes + "6208_defect_outer.toml" + kShort + kAgainstHealthy +
+                                  shared_healthy_run().string());
   EXPECT_EQ(detected(s), std::vector<std::string>{"BPFO"});
   EXPECT_EQ(faults(s), std::vector<std::string>{"outer_race"});
   const json& bpfo = s["diagnosis"]["lines"]["BPFO"];
@@ -109,7 +142,8 @@ TEST(DiagnosisRuns, OuterRaceSpallIsBpfoWithinTwoPercent) {
 }
 
 TEST(DiagnosisRuns, UnbalanceIsTheShaftLine) {
-  const json s = run("unbalance", kScenes + "6208_unbalance.toml" + kShort);
+  const json s = run("unbalance", kScenes + "6208_unbalance.toml" + kShort + kAgainstHealthy +
+                                      shared_healthy_run().string());
   EXPECT_EQ(detected(s), std::vector<std::string>{"shaft"});
   EXPECT_EQ(faults(s), std::vector<std::string>{"rotating_load"});
   const json& shaft = s["diagnosis"]["lines"]["shaft"];
@@ -122,6 +156,8 @@ TEST(DiagnosisRuns, InnerRaceSpallIsBpfiNotBpfo) {
   // on it at BPFI, only in the load zone's half of each turn. The shipped 0.3 s: in 0.1 s
   // its six contact losses are all at BPFI but too few for the rule (docs/studies.md).
   const json s = run("inner", kScenes + "6208_defect_inner.toml");
+  EXPECT_NE(s["diagnosis"]["baseline"]["source"].get<std::string>().find("healthy_twin"),
+            std::string::npos);
   EXPECT_EQ(detected(s), std::vector<std::string>{"BPFI"});
   EXPECT_EQ(faults(s), std::vector<std::string>{"inner_race"});
   const json& bpfi = s["diagnosis"]["lines"]["BPFI"];
@@ -133,7 +169,8 @@ TEST(DiagnosisRuns, InnerRaceSpallIsBpfiNotBpfo) {
 TEST(DiagnosisRuns, BallSpallIsTheBallAtTwiceItsSpinFrequency) {
   // The spall turns with ball 0 and strikes each race once per turn of the ball relative
   // to the cage: 2xBSF.
-  const json s = run("ball", kScenes + "6208_defect_ball.toml" + kShort);
+  const json s = run("ball", kScenes + "6208_defect_ball.toml" + kShort + kAgainstHealthy +
+                                 shared_healthy_run().string());
   EXPECT_EQ(faults(s), std::vector<std::string>{"ball"}) << s["diagnosis"]["detected"];
   for (const char* race_or_shaft : {"BPFO", "BPFI", "shaft"})
     EXPECT_FALSE(s["diagnosis"]["lines"][race_or_shaft]["detected"].get<bool>()) << race_or_shaft;
