@@ -50,7 +50,7 @@ def main(crack_run, healthy_run, out_png):
         sys.exit("no frames after the ramps")
     nearest = frames[int(np.argmin(gap))]
     i0 = frames.index(nearest)
-    pick = sorted({frames[max(0, min(len(frames) - 1, i0 + s))] for s in (-4, -2, 0, 2)})
+    pick = sorted({frames[max(0, min(len(frames) - 1, i0 + s))] for s in (-4, -2, 0, 2, 4)})
     half = 3.0e-3
     fig, axes = plt.subplots(2, len(pick), figsize=(4.2 * len(pick), 7.4), squeeze=False,
                              layout="constrained")
