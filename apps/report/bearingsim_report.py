@@ -796,6 +796,45 @@ def _draw_model(a, st: dict, g: dict, window, detail: bool, lw_of) -> None:
         a.set_ylim(cy - half, cy + half)
 
 
+def _draw_defects(ax, run: Run, st: dict, shaft_xy, shaft_angle: float) -> None:
+    """The scene's [[defects]] (docs/model.md §10) in red on the full view: a race spall as
+    its arc on the race (the inner one turned with the shaft to the frame drawn), a ball
+    spall as a ring round its ball."""
+    defects = run.scene.get("defects") or []
+    if not defects:
+        return
+    mm = 1e3
+    Fx = float(run.key("load.Fx", 0.0) or 0.0)
+    Fr = float(run.Fr or 0.0)
+    load_dir = math.atan2(Fr, Fx) if (Fx or Fr) else -math.pi / 2
+    outer_race = float(np.min(np.hypot(*st["outer_xy"].T) - st["outer_r"])) * mm
+    sx, sy = shaft_xy
+    inner_race = float(np.max(np.hypot(*(st["inner_xy"] * mm - [sx, sy]).T) + st["inner_r"] * mm))
+    for d in defects:
+        kind = d.get("kind", "")
+        psi = math.radians(float(d.get("angle_deg", 0.0)))
+        if kind in ("outer_race_spall", "inner_race_spall"):
+            inner = kind == "inner_race_spall"
+            R = inner_race if inner else outer_race
+            ox, oy = (sx, sy) if inner else (0.0, 0.0)
+            centre = load_dir + psi + (shaft_angle if inner else 0.0)
+            half = 0.5 * float(d.get("width_m", 1e-3)) * mm / R
+            th = np.linspace(centre - half, centre + half, 24)
+            ax.plot(ox + R * np.cos(th), oy + R * np.sin(th), color="red", lw=4,
+                    solid_capstyle="butt", zorder=9)
+            ax.annotate(kind.replace("_", " "), xy=(ox + R * math.cos(centre), oy + R * math.sin(centre)),
+                        xytext=(10, -14 if math.sin(centre) < 0 else 10), textcoords="offset points",
+                        color="red", fontsize=8, zorder=9)
+        elif kind == "ball_spall" and st.get("balls") is not None:
+            k = int(d.get("ball", 0))
+            if 0 <= k < len(st["balls"]):
+                bx, by = st["balls"][k] * mm
+                rb = float(run.geometry().get("ball_radius", 0.005)) * mm
+                ax.add_patch(plt.Circle((bx, by), 1.15 * rb, fill=False, ec="red", lw=2, zorder=9))
+                ax.annotate(f"ball spall (ball {k})", xy=(bx, by), xytext=(12, 12),
+                            textcoords="offset points", color="red", fontsize=8, zorder=9)
+
+
 def fig_model(run: Run, figs: Figures):
     st = _last_frame_state(run)
     if st is None:
@@ -886,6 +925,7 @@ def fig_model(run: Run, figs: Figures):
                 bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.8))
     ax.add_patch(Rectangle((cx - half, cy - half), 2 * half, 2 * half, fill=False, ec="k",
                            lw=0.9, ls="--", zorder=6))
+    _draw_defects(ax, run, st, (sx, sy), ang)
     ax.set_title(f"DEM model at t = {si(st['t'], 's')}")
     az.set_title(f"Zoom on the most loaded ball, {focus}" + (
         f" (Q = {num(st['ball_load'][focus])} N)" if st["ball_load"] is not None else ""))
@@ -1750,13 +1790,16 @@ def diagnosis_html(run: Run) -> str:
     d = run.s("diagnosis")
     if not d:
         return ""
+    against = bool(d.get("baseline", {}).get("source"))
     head = ("<tr><th>line</th><th>spectrum</th><th>expected [Hz]</th><th>measured [Hz]</th>"
-            "<th>SNR [dB]</th><th>harmonics SNR [dB]</th><th>sidebands SNR [dB]</th><th>verdict</th></tr>")
+            "<th>SNR [dB]</th><th>harmonics SNR [dB]</th><th>sidebands SNR [dB]</th>"
+            + ("<th>rise over baseline [dB]</th><th>impacts timed (signal / envelope)</th>"
+               if against else "") + "<th>verdict</th></tr>")
     rows = []
     for name, v in d.get("lines", {}).items():
         if v.get("status") == "unresolved":
-            cells = [name, v.get("spectrum", ""), num(v["expected_hz"], 4), "", "", "", "",
-                     "unresolved: " + v.get("reason", "")]
+            cells = [name, v.get("spectrum", ""), num(v["expected_hz"], 4), "", "", "", ""] + (
+                ["", ""] if against else []) + ["unresolved: " + v.get("reason", "")]
         else:
             harm = ", ".join(f"{h['order']}x {num(h['snr_db'], 3)}" for h in v.get("harmonics", [])
                              if h.get("in_range"))
@@ -1764,15 +1807,24 @@ def diagnosis_html(run: Run) -> str:
             side = (f"−{num(sb['lower'].get('snr_db'), 3)} / +{num(sb['upper'].get('snr_db'), 3)}"
                     if sb else "")
             cells = [name, v.get("spectrum", ""), num(v["expected_hz"], 4), num(v.get("measured_hz"), 4),
-                     num(v.get("snr_db"), 3), harm, side,
-                     "detected" if v.get("detected") else "not detected"]
+                     num(v.get("snr_db"), 3), harm, side]
+            if against:
+                imp = v.get("impacts", {})
+                timed = " / ".join(
+                    f"{imp[k]['count']} at {num(imp[k]['frequency_hz'], 4)} Hz, r {num(imp[k]['resultant'], 2)}, "
+                    f"p {imp[k]['p_value']:.1e}" for k in ("signal", "envelope") if k in imp)
+                cells += [num(v.get("rise_db"), 3), timed]
+            verdict = "detected" if v.get("detected") else "not detected"
+            cells.append(verdict + (f" ({v['reason']})" if v.get("reason") and not v.get("detected") else ""))
         rows.append("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in cells) + "</tr>")
     rule = d.get("rule", {})
     return ("<h2>Diagnosis</h2><p>" + html.escape(
         f"Signal: {d.get('signal')} from {si(d.get('from_s'), 's')}, resolution "
         f"{si(d.get('resolution_hz'), 'Hz')}. Rule: {rule.get('text', '')} (threshold "
-        f"{rule.get('threshold_db')} dB, harmonic {rule.get('harmonic_threshold_db')} dB). Detected: "
-        + (", ".join(d.get("detected") or []) or "nothing") + ".")
+        f"{rule.get('threshold_db')} dB, harmonic {rule.get('harmonic_threshold_db')} dB)."
+        + (f" Baseline: {d['baseline']['source']}." if against else "")
+        + " Detected: " + (", ".join(d.get("detected") or []) or "nothing")
+        + ". Faults: " + (", ".join(f.replace("_", " ") for f in d.get("faults") or []) or "none") + ".")
         + "</p><table>" + head + "".join(rows) + "</table>")
 
 
