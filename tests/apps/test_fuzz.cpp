@@ -49,8 +49,16 @@ Outcome run_cli(const std::vector<std::string>& args, double timeout_s = 60.0,
                 int first_signal = SIGKILL) {
   int out_pipe[2], err_pipe[2];
   if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) return {};
+  // The child works in a scratch folder: a hostile relative path (rings.cache_dir = "-0.0")
+  // is valid and is written to, and must land there, not where the tests were started.
+  static const fs::path scratch = [] {
+    const fs::path d = fresh_dir("fuzz_cwd");
+    fs::create_directories(d);
+    return d;
+  }();
   const pid_t pid = ::fork();
   if (pid == 0) {
+    if (::chdir(scratch.c_str()) != 0) ::_exit(126);
     ::dup2(out_pipe[1], 1);
     ::dup2(err_pipe[1], 2);
     ::close(out_pipe[0]);
