@@ -10,6 +10,7 @@
 #include "electrics/backend.hpp"
 #include "mechanics/bearing/elastic_bearing.hpp"
 #include "mechanics/bearing/rigid_bearing.hpp"
+#include "mechanics/statics/elastic_static_solver.hpp"
 
 namespace bearingsim::app {
 namespace {
@@ -36,9 +37,6 @@ RingPackings packings_with_note(const RunPlan& plan, bool quiet) {
 }
 
 nlohmann::json start_from_equilibrium(const BearingBuild& build) {
-  if (!build.solve_static)
-    throw SceneError(
-        "time.initial_state = \"equilibrium\": the static solver handles rigid rings only");
   const auto eq = build.solve_static();
   if (!eq.solver.converged)
     throw SceneError("time.initial_state = \"equilibrium\": the static solve did not converge (" +
@@ -57,7 +55,10 @@ BearingBuild make_bearing_model(const RunPlan& plan, RingPackings rings) {
       mechanics::ElasticBearingConfig config;
       config.base = plan.bearing;
       config.elastic = plan.elastic_settings;
-      build.model = std::make_unique<mechanics::ElasticBearing>(config, rings.outer, rings.inner);
+      auto elastic = std::make_unique<mechanics::ElasticBearing>(config, rings.outer, rings.inner);
+      mechanics::ElasticBearing* bearing = elastic.get();
+      build.solve_static = [bearing] { return mechanics::solve_static_equilibrium(*bearing); };
+      build.model = std::move(elastic);
       return build;
     }
     auto rigid = std::make_unique<mechanics::RigidBearing>(plan.bearing, std::move(rings.outer),

@@ -18,8 +18,8 @@ namespace bearingsim::app {
 
 struct BearingBuild {
   std::unique_ptr<mechanics::BearingModel> model;
-  // Solves the static equilibrium of the model in place; empty when the model has no static
-  // solver (elastic rings).
+  // Solves the static equilibrium of the model in place (docs/model.md §5.4 rigid, §5.6
+  // elastic rings).
   std::function<mechanics::StaticEquilibrium()> solve_static;
 };
 

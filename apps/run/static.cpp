@@ -5,10 +5,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "mechanics/statics/static_solver.hpp"
 #include "mechanics/theory.hpp"
 #include "output/json_file.hpp"
 #include "run/ball_table.hpp"
+#include "run/build.hpp"
 #include "run/physical_summary.hpp"
 #include "run/setup.hpp"
 
@@ -19,21 +19,12 @@ using nlohmann::json;
 json run_static(const Scene& scene, const StaticOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   RunPlan plan = plan_run(scene);
-  if (plan.elastic)
-    throw SceneError(
-        "rings.mode = \"elastic\": the static solver handles rigid rings only (run the scene: "
-        "bearingsim run settles it)");
   RingPackings rings = make_ring_packings(plan);
   calibrate_ball_race_stiffness(plan, rings);
   const std::size_t particles = rings.outer.size() + rings.inner.size();
-  std::unique_ptr<mechanics::RigidBearing> bearing;
-  try {
-    bearing = std::make_unique<mechanics::RigidBearing>(plan.bearing, std::move(rings.outer),
-                                                        std::move(rings.inner));
-  } catch (const std::invalid_argument& e) {
-    throw SceneError(e.what());
-  }
-  const auto eq = mechanics::solve_static_equilibrium(*bearing);
+  BearingBuild build = make_bearing_model(plan, std::move(rings));
+  const mechanics::BearingModel* bearing = build.model.get();
+  const auto eq = build.solve_static();
   const auto& loads = bearing->ball_loads();
   const double Fr = std::hypot(plan.bearing.drive.load_x, plan.bearing.drive.load_y);
   const double pi = std::numbers::pi;
@@ -52,11 +43,11 @@ json run_static(const Scene& scene, const StaticOptions& options) {
   }
   json summary;
   summary["status"] = eq.solver.converged ? "complete" : "failed";
-  if (!eq.solver.converged) summary["error"] = "KINSOL did not converge: " + eq.solver.message;
+  if (!eq.solver.converged)
+    summary["error"] = "the static solve did not converge: " + eq.solver.message;
   summary["scene"] = {
       {"name", plan.name}, {"origin", scene.origin()}, {"overrides", scene.overrides()}};
-  summary["method"] =
-      "static equilibrium, KINSOL (Newton, dense difference-quotient Jacobian, line search)";
+  summary["method"] = "static equilibrium, " + eq.method;
   summary["elements"] = {{"balls", plan.bearing.geometry.balls},
                          {"ring_particles", particles},
                          {"total", std::size_t(2 * plan.bearing.geometry.balls + 1) + particles}};
@@ -75,6 +66,14 @@ json run_static(const Scene& scene, const StaticOptions& options) {
                        {"residual_evaluations", eq.solver.residual_evaluations},
                        {"scaled_residual_norm", eq.solver.residual_norm},
                        {"unknowns", 2 + plan.bearing.geometry.balls}};
+  for (const auto& [name, value] : eq.figures) summary["solver"][name] = value;
+  if (const auto* fields = build.model->particle_fields()) {
+    const mechanics::BondedBodyFacts facts = fields->bonded_facts();
+    summary["elements"]["housing_particles"] = fields->part_size(mechanics::part_housing);
+    summary["elastic"] = {
+        {"bonds", facts.bonds},
+        {"clamp_reaction_N", json::array({facts.clamp_reaction_x, facts.clamp_reaction_y})}};
+  }
   summary["timing"] = {
       {"solve_s", eq.seconds},
       {"wall_s",

@@ -1,5 +1,6 @@
-// `bearingsim static`: the rigid-ring bearing's static equilibrium solved directly
-// (KINSOL), in milliseconds, without time stepping.
+// `bearingsim static`: the bearing's static equilibrium solved directly, without time
+// stepping: rigid rings by KINSOL in milliseconds (docs/model.md §5.4), elastic rings by
+// Newton on the bonded rings with a sparse Cholesky in seconds (§5.6).
 #pragma once
 
 #include <nlohmann/json.hpp>

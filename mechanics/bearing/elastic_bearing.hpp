@@ -129,6 +129,24 @@ class ElasticBearing final : public RollingBearing, public ParticleFields {
   // Sum of the clamps' reactions on the housing [N] (what the supports carry).
   void clamp_reaction(double& fx, double& fy) const;
   long long list_rebuilds() const { return list_rebuilds_; }
+
+  // --- statics (elastic_bearing_statics.cpp; docs/model.md §5.6) -------------------------
+  // A configuration at rest, for a direct static solve: the shaft at (shaft_x, shaft_y) and
+  // the drive's angle at t, the balls at (ball_x, ball_y), every particle of solid() at its
+  // pose (the shaft-carried ones are then placed by the shaft, the clamped ones ignored);
+  // every velocity and tangential spring zero, the lists refreshed. compute_forces() then
+  // gives the static residual: solid().force_*, ball_force_*, shaft_force_*.
+  struct StaticPose {
+    double t = 0.0, shaft_x = 0.0, shaft_y = 0.0;
+    std::span<const double> ball_x, ball_y;
+    std::span<const double> particle_x, particle_y, particle_theta;
+  };
+  void set_static_configuration(const StaticPose& pose);
+  std::span<const double> ball_force_x() const { return elements_.ball_fx; }
+  std::span<const double> ball_force_y() const { return elements_.ball_fy; }
+  // Reference (as built) position of particle i of solid() (the inner ring's in the shaft
+  // frame).
+  void reference_position(std::size_t i, double& x, double& y) const;
   // Disks of the packings that no bond holds (rattlers), left out of the bodies.
   std::size_t unbonded_dropped() const { return unbonded_dropped_; }
 

@@ -73,7 +73,7 @@ KinsolSolver::~KinsolSolver() = default;
 
 KinsolResult KinsolSolver::solve(std::vector<double>& u, std::span<const double> u_scale,
                                  std::span<const double> f_scale, double tolerance,
-                                 long max_iterations) {
+                                 long max_iterations, bool line_search) {
   Impl& s = *impl_;
   if (u.size() != s.n || u_scale.size() != s.n || f_scale.size() != s.n)
     throw std::invalid_argument("KinsolSolver::solve: vector sizes differ from the system's");
@@ -87,7 +87,7 @@ KinsolResult KinsolSolver::solve(std::vector<double>& u, std::span<const double>
   KINSetScaledStepTol(s.kinsol, 1e-14);
   KINSetNumMaxIters(s.kinsol, max_iterations);
   KinsolResult r;
-  r.flag = KINSol(s.kinsol, s.u, KIN_LINESEARCH, s.u_scale, s.f_scale);
+  r.flag = KINSol(s.kinsol, s.u, line_search ? KIN_LINESEARCH : KIN_NONE, s.u_scale, s.f_scale);
   r.converged = r.flag == KIN_SUCCESS || r.flag == KIN_INITIAL_GUESS_OK;
   KINGetNumNonlinSolvIters(s.kinsol, &r.iterations);
   KINGetNumFuncEvals(s.kinsol, &r.residual_evaluations);

@@ -32,8 +32,10 @@ class KinsolSolver {
 
   // Solves F(u) = 0 from the initial guess in u. Scales: typical magnitudes of u and F
   // (KINSOL works with u/u_scale and F/f_scale). Tolerance on the scaled max-norm of F.
+  // line_search: KINSOL's backtracking on the scaled 2-norm; without it, full Newton steps.
   KinsolResult solve(std::vector<double>& u, std::span<const double> u_scale,
-                     std::span<const double> f_scale, double tolerance, long max_iterations);
+                     std::span<const double> f_scale, double tolerance, long max_iterations,
+                     bool line_search = true);
 
  private:
   struct Impl;

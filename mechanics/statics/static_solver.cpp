@@ -5,6 +5,48 @@
 
 namespace bearingsim::mechanics {
 
+namespace {
+
+// KINSOL's line search needs sufficient decrease of the scaled 2-norm along the Newton
+// direction, and the residual is only piecewise smooth: every contact that opens or closes
+// is a kink (docs/model.md §5.4). Near one the search can fail although the iterate is
+// close (KIN_LINESEARCH_NONCONV at a scaled residual of 1e-4, at loads from 300 N to 4 kN
+// on the 6208's packings). Then: full Newton steps from there, which cross kinks; failing
+// that, continuation in load from a fifth of it, each stage from the last one's solution.
+KinsolResult solve_robustly(KinsolSolver& solver, std::vector<double>& u,
+                            std::span<const double> u_scale, std::span<const double> f_scale,
+                            double tolerance, double& load_scale) {
+  auto attempt = [&](std::vector<double>& v) {
+    KinsolResult r = solver.solve(v, u_scale, f_scale, tolerance, 200, true);
+    if (r.converged) return r;
+    const long iterations = r.iterations, evaluations = r.residual_evaluations;
+    r = solver.solve(v, u_scale, f_scale, tolerance, 200, false);
+    r.iterations += iterations;
+    r.residual_evaluations += evaluations;
+    return r;
+  };
+  const std::vector<double> start = u;
+  load_scale = 1.0;
+  KinsolResult r = attempt(u);
+  if (r.converged) return r;
+  long iterations = r.iterations, evaluations = r.residual_evaluations;
+  u = start;
+  for (double fraction : {0.2, 0.4, 0.6, 0.8, 1.0}) {
+    load_scale = fraction;
+    r = attempt(u);
+    iterations += r.iterations;
+    evaluations += r.residual_evaluations;
+    if (!r.converged) break;
+  }
+  load_scale = 1.0;
+  r.iterations = iterations;
+  r.residual_evaluations = evaluations;
+  if (r.converged) r.message += " (continuation in load)";
+  return r;
+}
+
+}  // namespace
+
 StaticEquilibrium solve_static_equilibrium(RigidBearing& bearing, double tolerance) {
   const auto start = std::chrono::steady_clock::now();
   const int Z = bearing.balls();
@@ -28,6 +70,9 @@ StaticEquilibrium solve_static_equilibrium(RigidBearing& bearing, double toleran
                                                 bearing.geometry().ball_radius, 1e-4);
   const double k_hold = 1e-9 * mean_k;
   std::vector<double> bx(Z), by(Z);
+  // The load's fraction (1: the full load; below 1 only while continuing in load, where the
+  // shaft's residual takes back the part of the load not yet applied).
+  double load_scale = 1.0;
   auto residual = [&](std::span<const double> u, std::span<double> f) {
     for (int b = 0; b < Z; ++b) {
       bx[b] = u[2 + b] * ex[b];
@@ -35,8 +80,8 @@ StaticEquilibrium solve_static_equilibrium(RigidBearing& bearing, double toleran
     }
     bearing.set_static_configuration(t, u[0], u[1], bx, by);
     bearing.compute_forces();
-    f[0] = bearing.shaft_force_x();
-    f[1] = bearing.shaft_force_y();
+    f[0] = bearing.shaft_force_x() - (1.0 - load_scale) * Fx;
+    f[1] = bearing.shaft_force_y() - (1.0 - load_scale) * Fy;
     for (int b = 0; b < Z; ++b)
       f[2 + b] = bearing.ball_force_x()[b] * ex[b] + bearing.ball_force_y()[b] * ey[b] -
                  k_hold * (u[2 + b] - pitch);
@@ -55,7 +100,7 @@ StaticEquilibrium solve_static_equilibrium(RigidBearing& bearing, double toleran
   std::vector<double> u_scale(2 + Z, guess), f_scale(2 + Z, F / Z);
   KinsolSolver solver(u.size(), residual);
   StaticEquilibrium out;
-  out.solver = solver.solve(u, u_scale, f_scale, tolerance, 200);
+  out.solver = solve_robustly(solver, u, u_scale, f_scale, tolerance, load_scale);
   // Leave the bearing at the solution, with its loads recorded.
   std::vector<double> f(u.size());
   bearing.request_recording();
@@ -63,6 +108,8 @@ StaticEquilibrium solve_static_equilibrium(RigidBearing& bearing, double toleran
   out.shaft_x = u[0];
   out.shaft_y = u[1];
   out.ball_radius.assign(u.begin() + 2, u.end());
+  out.method = "KINSOL (Newton, dense difference-quotient Jacobian, line search)";
+  out.figures = {{"unknowns", double(u.size())}};
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mechanics/bearing/rigid_bearing.hpp"
@@ -18,6 +19,9 @@ struct StaticEquilibrium {
   double shaft_x = 0.0, shaft_y = 0.0;  // [m]
   std::vector<double> ball_radius;      // [m] distance of each ball centre from the centre
   double seconds = 0.0;                 // wall time of the solve
+  std::string method;                   // what solved it, in words (for the summary)
+  // The solver's own figures (unknowns, factorisations, ...), by name, for the summary.
+  std::vector<std::pair<std::string, double>> figures;
 };
 
 // Solves with the full load applied; on return `bearing` holds the equilibrium and a
