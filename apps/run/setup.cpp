@@ -1,8 +1,7 @@
 #include "run/setup.hpp"
 
-#include <toml++/toml.h>
-
 #include "mechanics/packing/race_defects.hpp"
+#include "scene/catalogue.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,56 +22,15 @@ std::string num(double v) {
   return os.str();
 }
 
-// A catalogue file: a flat TOML table whose keys must all be known.
-toml::table read_catalogue(const std::string& kind, const std::string& name, const std::string& key,
-                           const std::vector<std::string>& allowed) {
-  // A catalogue name names a file of data/KIND/, never a path out of it.
-  if (name.empty() || name.find('/') != std::string::npos || name.front() == '.')
-    throw SceneError(key + " = \"" + name + "\": not a catalogue name (no '/', no leading '.')");
-  // A file name has at most 255 bytes; longer, the file system refuses to look it up.
-  if (name.size() > 200)
-    throw SceneError(key + ": not a catalogue name (" + std::to_string(name.size()) +
-                     " characters; at most 200)");
-  const auto path = data_directory() / kind / (name + ".toml");
-  std::error_code lookup_error;
-  if (!std::filesystem::exists(path, lookup_error))
-    throw SceneError(key + " = \"" + name + "\": no such file " + path.string());
-  toml::table table;
-  try {
-    table = toml::parse_file(path.string());
-  } catch (const toml::parse_error& e) {
-    throw SceneError(path.string() + ": malformed TOML: " + std::string(e.description()));
-  }
-  for (const auto& [k, v] : table) {
-    const std::string field(k.str());
-    if (std::find(allowed.begin(), allowed.end(), field) == allowed.end())
-      throw SceneError(path.string() + ": unknown key '" + field + "'");
-  }
-  return table;
-}
-
-double catalogue_number(const toml::table& t, const std::string& field, const std::string& file) {
-  if (auto v = t[field].value<double>()) return *v;
-  throw SceneError(file + ": missing number '" + field + "'");
-}
-
+// The material a scene's materials.PART names, its values resolved into the scene (each
+// checked against its key's limits).
 mechanics::Material read_material(const Scene& scene, const std::string& key) {
-  const std::string name = scene.string(key);
-  const toml::table t =
-      read_catalogue("materials", name, key,
-                     {"description", "youngs_modulus", "poisson_ratio", "density", "conductivity"});
-  const std::string file = "data/materials/" + name + ".toml";
   mechanics::Material m;
-  m.name = name;
-  m.youngs_modulus = catalogue_number(t, "youngs_modulus", file);
-  m.poisson_ratio = catalogue_number(t, "poisson_ratio", file);
-  m.density = catalogue_number(t, "density", file);
-  m.conductivity = catalogue_number(t, "conductivity", file);
-  if (!(m.youngs_modulus > 0)) throw SceneError(file + ": youngs_modulus must be positive");
-  if (!(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5))
-    throw SceneError(file + ": poisson_ratio must be in [0, 0.5)");
-  if (!(m.density > 0)) throw SceneError(file + ": density must be positive");
-  if (!(m.conductivity >= 0)) throw SceneError(file + ": conductivity must be >= 0");
+  m.name = scene.string(key);
+  m.youngs_modulus = scene.number(key + "_youngs_modulus");
+  m.poisson_ratio = scene.number(key + "_poisson_ratio");
+  m.density = scene.number(key + "_density");
+  m.conductivity = scene.number(key + "_conductivity");
   return m;
 }
 
@@ -86,16 +44,6 @@ int int_key(const Scene& scene, const std::string& key) {
   return int(scene.integer(key));
 }
 
-// A value from the scene, else from the catalogue file (checked against the key's limits
-// like a scene value, naming the file).
-double scene_or_catalogue(const Scene& scene, const std::string& key, const toml::table& cat,
-                          const std::string& field, const std::string& file) {
-  if (scene.is_set(key)) return scene.number(key);
-  const double v = catalogue_number(cat, field, file);
-  check_limits(key, v, file);
-  return v;
-}
-
 // drive.model = "inverter": the inverter, the motor's capacitances and the films' breakdown
 // (docs/model.md §14). A drive needs the lubricated films of an electrical run.
 void read_drive(const Scene& scene, ElectricalPlan& el) {
@@ -106,44 +54,32 @@ void read_drive(const Scene& scene, ElectricalPlan& el) {
     throw SceneError(
         "drive.model: an inverter drive needs lubricated contacts (lubrication.model = \"film\"): "
         "a dry bearing has no film to charge");
+  // Every constant bound (positive, >= 0, [0, 1]) is the key table's and was checked when the
+  // scene was read; only the bounds that tie keys together are checked here.
   coupling::DriveSettings& d = el.drive_settings;
-  auto finite = [&](const std::string& key, auto ok, const char* problem) {
-    const double v = scene.number(key);
-    require(std::isfinite(v) && ok(v), key, problem, v);
-    return v;
-  };
-  auto positive = [](double v) { return v > 0.0; };
-  auto non_negative = [](double v) { return v >= 0.0; };
-  d.inverter.dc_link_voltage = finite("drive.dc_link_voltage", positive, "must be positive");
-  d.inverter.switching_frequency =
-      finite("drive.switching_frequency", positive, "must be positive");
-  d.inverter.rise_time = finite("drive.rise_time", positive, "must be positive");
+  d.inverter.dc_link_voltage = scene.number("drive.dc_link_voltage");
+  d.inverter.switching_frequency = scene.number("drive.switching_frequency");
+  d.inverter.rise_time = scene.number("drive.rise_time");
   require(d.inverter.rise_time < 0.5 / d.inverter.switching_frequency, "drive.rise_time",
           "must be shorter than half a switching period 1/(2·drive.switching_frequency)",
           d.inverter.rise_time);
-  d.inverter.modulation_index = finite(
-      "drive.modulation_index", [](double v) { return v >= 0.0 && v <= 1.0; }, "must be in [0, 1]");
-  d.inverter.output_frequency = finite("drive.output_frequency", non_negative, "must be >= 0");
+  d.inverter.modulation_index = scene.number("drive.modulation_index");
+  d.inverter.output_frequency = scene.number("drive.output_frequency");
   d.periods = int_key(scene, "drive.periods");
   d.points_per_period = int_key(scene, "drive.points_per_period");
   el.drive_stride = int_key(scene, "drive.sample_stride");
   el.drive_from = scene.number("drive.from");
-  require(!std::isnan(el.drive_from), "drive.from", "must be a number", el.drive_from);
   if (el.drive_from < 0.0) el.drive_from = el.statistics_from;
-  d.motor.winding_rotor =
-      finite("motor.winding_rotor_capacitance", positive, "must be a positive capacitance");
-  d.motor.winding_frame =
-      finite("motor.winding_frame_capacitance", positive, "must be a positive capacitance");
-  d.motor.rotor_frame =
-      finite("motor.rotor_frame_capacitance", positive, "must be a positive capacitance");
+  d.motor.winding_rotor = scene.number("motor.winding_rotor_capacitance");
+  d.motor.winding_frame = scene.number("motor.winding_frame_capacitance");
+  d.motor.rotor_frame = scene.number("motor.rotor_frame_capacitance");
   d.motor.bearings = int_key(scene, "motor.bearings");
-  d.breakdown_field = finite("lubrication.breakdown_field", positive, "must be positive");
-  d.threshold_floor = finite("lubrication.threshold_floor", non_negative, "must be >= 0");
-  d.arc_voltage = finite("lubrication.arc_voltage", non_negative, "must be >= 0");
-  d.arc_resistance = finite("lubrication.arc_resistance", positive, "must be positive");
-  d.extinction_current = finite("lubrication.extinction_current", non_negative, "must be >= 0");
-  d.harmful_current_density =
-      finite("lubrication.harmful_current_density", positive, "must be positive");
+  d.breakdown_field = scene.number("lubrication.breakdown_field");
+  d.threshold_floor = scene.number("lubrication.threshold_floor");
+  d.arc_voltage = scene.number("lubrication.arc_voltage");
+  d.arc_resistance = scene.number("lubrication.arc_resistance");
+  d.extinction_current = scene.number("lubrication.extinction_current");
+  d.harmful_current_density = scene.number("lubrication.harmful_current_density");
   // The arc must go out below any threshold it could strike at: with a floor, every
   // threshold is at least the floor (a film's own E_bd·h_min is checked by the solver).
   const double extinction = d.arc_voltage + d.arc_resistance * d.extinction_current;
@@ -157,15 +93,7 @@ void read_drive(const Scene& scene, ElectricalPlan& el) {
 // The lubricant (catalogue values, overridden key by key) and the film's settings.
 void read_lubrication(const Scene& scene, coupling::LubricationSettings& s) {
   const std::string name = scene.string("lubrication.lubricant");
-  const std::vector<std::string> fields = {"viscosity", "pressure_viscosity",
-                                           "relative_permittivity", "resistivity"};
-  std::vector<std::string> allowed = fields;
-  allowed.push_back("description");
-  const toml::table t = read_catalogue("lubricants", name, "lubrication.lubricant", allowed);
-  const std::string file = "data/lubricants/" + name + ".toml";
-  auto value = [&](const std::string& field) {
-    return scene_or_catalogue(scene, "lubrication." + field, t, field, file);
-  };
+  auto value = [&](const std::string& field) { return scene.number("lubrication." + field); };
   s.lubricant.name = name;
   s.lubricant.viscosity = value("viscosity");
   s.lubricant.pressure_viscosity = value("pressure_viscosity");
@@ -332,47 +260,19 @@ void check_geometry_proportions(const mechanics::BearingGeometry& g) {
 // --- bearing: catalogue values, overridden key by key, and the materials --------------
 void read_bearing(const Scene& scene, RunPlan& plan) {
   plan.bearing_name = scene.string("bearing.name");
-  const std::vector<std::string> allowed = {
-      "balls",
-      "ball_radius",
-      "cage_radius",
-      "inner_race_radius",
-      "outer_race_radius",
-      "inner_ring_thickness",
-      "outer_ring_thickness",
-      "depth",
-      "description",
-      "inner_groove_conformity",  // optional: 0.52 when absent
-      "outer_groove_conformity"};
-  const toml::table cat = read_catalogue("bearings", plan.bearing_name, "bearing.name", allowed);
-  const std::string cat_file = "data/bearings/" + plan.bearing_name + ".toml";
   mechanics::BearingGeometry& g = plan.bearing.geometry;
-  if (scene.is_set("bearing.balls")) {
-    g.balls = int_key(scene, "bearing.balls");
-  } else if (auto z = cat["balls"].value<int64_t>()) {
-    check_limits("bearing.balls", double(*z), cat_file);
-    g.balls = int(*z);
-  } else {
-    throw SceneError(cat_file + ": missing integer 'balls'");
-  }
-  auto geometry_number = [&](const std::string& field) {
-    return scene_or_catalogue(scene, "bearing." + field, cat, field, cat_file);
-  };
-  g.ball_radius = geometry_number("ball_radius");
-  g.cage_radius = geometry_number("cage_radius");
-  g.inner_race_radius = geometry_number("inner_race_radius");
-  g.outer_race_radius = geometry_number("outer_race_radius");
-  g.inner_ring_thickness = geometry_number("inner_ring_thickness");
-  g.outer_ring_thickness = geometry_number("outer_ring_thickness");
-  g.depth = geometry_number("depth");
+  g.balls = int_key(scene, "bearing.balls");
+  g.ball_radius = scene.number("bearing.ball_radius");
+  g.cage_radius = scene.number("bearing.cage_radius");
+  g.inner_race_radius = scene.number("bearing.inner_race_radius");
+  g.outer_race_radius = scene.number("bearing.outer_race_radius");
+  g.inner_ring_thickness = scene.number("bearing.inner_ring_thickness");
+  g.outer_ring_thickness = scene.number("bearing.outer_ring_thickness");
+  g.depth = scene.number("bearing.depth");
   g.clearance = scene.number("bearing.clearance");
   check_geometry_proportions(g);
-  for (auto [field, value] : {std::pair{"inner_groove_conformity", &g.inner_groove_conformity},
-                              std::pair{"outer_groove_conformity", &g.outer_groove_conformity}}) {
-    const std::string key = std::string("bearing.") + field;
-    if (scene.is_set(key) || cat.contains(field))
-      *value = scene_or_catalogue(scene, key, cat, field, cat_file);
-  }
+  g.inner_groove_conformity = scene.number("bearing.inner_groove_conformity");
+  g.outer_groove_conformity = scene.number("bearing.outer_groove_conformity");
   try {
     g.validate();
   } catch (const std::invalid_argument& e) {
@@ -622,7 +522,9 @@ void read_output(const Scene& scene, RunPlan& plan) {
 
 // Each section reads its keys (the key table has checked each value against its limits)
 // and checks what relates them to the rest of the scene.
-RunPlan plan_run(const Scene& scene) {
+RunPlan plan_run(const Scene& given) {
+  // The catalogues' values first: from here on every value is the scene's.
+  const Scene scene = with_catalogue_values(given);
   RunPlan plan;
   plan.name = scene.string("scene.name");
   plan.description = scene.string("scene.description");
