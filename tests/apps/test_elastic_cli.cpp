@@ -3,10 +3,12 @@
 // displacements, stress, von Mises) into results.h5, an XDMF file that points at them, and
 // the summary's elastic section.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -39,7 +41,7 @@ TEST(ElasticCli, BadElasticKeysExitWithTwoAndOneLine) {
   for (const std::string set :
        {"rings.bond_radius_ratio=1.5", "rings.bond_youngs_modulus=-1", "housing.thickness=-0.001",
         "housing.clamp_half_width=0", "rings.mode=\"soft\"", "housing.clamp_centres=[\"a\"]",
-        "time.initial_state=\"equilibrium\"", "time.dt=1e-7"}) {
+        "time.dt=1e-7"}) {
     SCOPED_TRACE(set);
     const CliResult r =
         cli("run " + kScene + " " + kSmall + " --set " + set + " --out " + out.string());
@@ -53,9 +55,30 @@ TEST(ElasticCli, BadElasticKeysExitWithTwoAndOneLine) {
       cli("run --set effects.stress=true --set rings.particles=3000 --quiet --out " + out.string());
   EXPECT_EQ(rigid.code, 2) << rigid.err;
   EXPECT_NE(rigid.err.find("effects.stress"), std::string::npos) << rigid.err;
-  // The static solver is rigid-only.
-  const CliResult kinsol = cli("static " + kScene + " " + kSmall + " --out " + out.string());
-  EXPECT_EQ(kinsol.code, 2) << kinsol.err;
+}
+
+// Elastic rings have a direct static solver too (docs/model.md §5.6): `bearingsim static`
+// converges and its balls carry the load (Σ Q cos ψ = Fr within the 2 % the settled DEM is
+// held to), and a run can start from that equilibrium.
+TEST(ElasticCli, StaticSolvesAndARunStartsFromTheEquilibrium) {
+  const fs::path out = fresh_dir("static");
+  const CliResult r = cli("static " + kScene + " " + kSmall + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(out / "summary.json");
+  const json s = json::parse(in);
+  EXPECT_EQ(s["status"], "complete");
+  const json& l = s["load_distribution"];
+  double vertical = 0.0;
+  for (std::size_t b = 0; b < l["Q_N"].size(); ++b)
+    vertical += l["Q_N"][b].get<double>() * std::cos(l["psi_deg"][b].get<double>() * M_PI / 180.0);
+  EXPECT_NEAR(vertical, 6000.0, 0.02 * 6000.0);
+  const fs::path run = fresh_dir("from_equilibrium");
+  const CliResult e = cli("run " + kScene + " " + kSmall +
+                          " --set time.initial_state=\"equilibrium\" --out " + run.string());
+  ASSERT_EQ(e.code, 0) << e.err;
+  std::ifstream in2(run / "summary.json");
+  const json t = json::parse(in2);
+  EXPECT_EQ(t["time"]["initial_state"]["kind"], "equilibrium");
 }
 
 TEST(ElasticCli, RunWritesParticleFieldsAndXdmf) {
