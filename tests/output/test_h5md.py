@@ -56,7 +56,7 @@ DIMENSIONLESS = [
     r"/observables/micro_contacts/(ball|race|particle|vertex_index)",
     r"/observables/micro_contacts/frame_rows/value",
     r"/particles/\w+/vertex_index",
-    r"/observables/drive/(bvr_closed_form|bvr_measured|discharges)",
+    r"/observables/drive/(bvr_closed_form|bvr_measured|discharges|from_rest)",
     r"/observables/discharges/(ball|race)",
 ]
 # Units the physics fixes, independently of how the writer spells the rest.
