@@ -245,7 +245,9 @@ void check_load_capacity(const RunPlan& plan, double mean_radius) {
   if (!(load <= capacity))
     throw SceneError(key + ": a load of " + num(load) +
                      " N is beyond what the contact law can carry (about " + num(capacity) +
-                     " N: the balls would sink deeper than the races' particle layer)");
+                     " N with this contact stiffness (contact.*, materials.ball_youngs_modulus, "
+                     "materials.rings_youngs_modulus): the balls would sink deeper than the "
+                     "races' particle layer)");
 }
 
 // The lengths of a bearing against its ball (its radius from a tenth of a millimetre to a
