@@ -504,11 +504,16 @@ void read_electrical(const Scene& scene, RunPlan& plan) {
         d.speed == 0.0 ? d.load_ramp : std::max(d.load_ramp, d.speed_start + d.speed_ramp);
   el.netlists_from = scene.number("electrical.netlists_from");
   el.netlists_to = scene.number("electrical.netlists_to");
-  require(el.conductivity > 0.0, "electrical.conductivity",
+  // electrical.conductivity = 0 means the materials' own: a refusal names the key it came from.
+  const bool from_materials = scene.number("electrical.conductivity") == 0.0;
+  require(el.conductivity > 0.0,
+          from_materials ? "materials.ball_conductivity" : "electrical.conductivity",
           "must be positive (the ball material does not conduct)", el.conductivity);
   if (el.model == "hertz_constriction")
-    require(el.ring_conductivity > 0.0, "materials.rings",
-            "must conduct (conductivity > 0) for electrical.model = \"hertz_constriction\"",
+    require(el.ring_conductivity > 0.0,
+            from_materials ? "materials.rings_conductivity" : "electrical.conductivity",
+            "must be positive for electrical.model = \"hertz_constriction\" (the rings must "
+            "conduct)",
             el.ring_conductivity);
   require(std::cos(el.spot_angle) < 1.0 - 1e-12, "electrical.spot_angle",
           "must not be 0 (the spots would coincide)", scene.number("electrical.spot_angle"));
