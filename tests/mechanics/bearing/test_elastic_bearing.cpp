@@ -14,45 +14,15 @@
 #include "mechanics/bonded/particle_stress.hpp"
 #include "mechanics/integrators/integrator.hpp"
 #include "mechanics/packing/packing.hpp"
+#include "reduced_elastic_6208.hpp"
 
 using namespace bearingsim::mechanics;
+using namespace bearingsim::mechanics::test;
 constexpr double pi = std::numbers::pi;
 
 namespace {
 
-// The reduced bearing: 6208 geometry, 3,000 ring particles (mean radius ~0.32 mm, the
-// rings about ten particles thick) and a 1.7 mm housing.
-constexpr int kRingParticles = 1500;
-constexpr double kHousing = 0.0017;
-
-struct ReducedPackings {
-  Packing outer_and_housing, inner;
-};
-
-const ReducedPackings& reduced_packings() {
-  static const ReducedPackings p = [] {
-    const BearingGeometry g;
-    const double Ro = g.outer_race_radius, Ri = g.inner_race_radius;
-    const double ring_outer = pi * (std::pow(Ro + g.outer_ring_thickness, 2) - Ro * Ro);
-    const double ring_inner = pi * (Ri * Ri - std::pow(Ri - g.inner_ring_thickness, 2));
-    const double density = kRingParticles / (ring_outer + ring_inner);  // particles per m²
-    const double R1 = Ro + g.outer_ring_thickness + kHousing;
-    PackingSpec outer;
-    outer.region.inner_radius = Ro;
-    outer.region.outer_radius = R1;
-    outer.particle_count = int(std::lround(density * pi * (R1 * R1 - Ro * Ro)));
-    outer.seed = 11;
-    PackingSpec inner;
-    inner.region.inner_radius = Ri - g.inner_ring_thickness;
-    inner.region.outer_radius = Ri;
-    inner.particle_count = int(std::lround(density * ring_inner));
-    inner.seed = 12;
-    const auto dir = default_packing_cache_dir();
-    return ReducedPackings{load_or_generate_packing(outer, dir),
-                           load_or_generate_packing(inner, dir)};
-  }();
-  return p;
-}
+// The reduced bearing of reduced_elastic_6208.hpp.
 
 ElasticBearingConfig static_config() {
   ElasticBearingConfig c;

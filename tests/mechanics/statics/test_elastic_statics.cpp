@@ -9,49 +9,19 @@
 #include <cmath>
 #include <numbers>
 
+#include "../bearing/reduced_elastic_6208.hpp"
 #include "mechanics/bearing/elastic_bearing.hpp"
 #include "mechanics/integrators/integrator.hpp"
 #include "mechanics/packing/packing.hpp"
 #include "mechanics/statics/elastic_static_solver.hpp"
 
 using namespace bearingsim::mechanics;
+using namespace bearingsim::mechanics::test;
 constexpr double pi = std::numbers::pi;
 
 namespace {
 
-constexpr int kRingParticles = 1500;
-constexpr double kHousing = 0.0017;
 constexpr double kLoad = 6000.0;
-
-struct ReducedPackings {
-  Packing outer_and_housing, inner;
-};
-
-// The packings of test_elastic_bearing.cpp (same counts and seeds: the same cache files).
-const ReducedPackings& reduced_packings() {
-  static const ReducedPackings p = [] {
-    const BearingGeometry g;
-    const double Ro = g.outer_race_radius, Ri = g.inner_race_radius;
-    const double ring_outer = pi * (std::pow(Ro + g.outer_ring_thickness, 2) - Ro * Ro);
-    const double ring_inner = pi * (Ri * Ri - std::pow(Ri - g.inner_ring_thickness, 2));
-    const double density = kRingParticles / (ring_outer + ring_inner);
-    const double R1 = Ro + g.outer_ring_thickness + kHousing;
-    PackingSpec outer;
-    outer.region.inner_radius = Ro;
-    outer.region.outer_radius = R1;
-    outer.particle_count = int(std::lround(density * pi * (R1 * R1 - Ro * Ro)));
-    outer.seed = 11;
-    PackingSpec inner;
-    inner.region.inner_radius = Ri - g.inner_ring_thickness;
-    inner.region.outer_radius = Ri;
-    inner.particle_count = int(std::lround(density * ring_inner));
-    inner.seed = 12;
-    const auto dir = default_packing_cache_dir();
-    return ReducedPackings{load_or_generate_packing(outer, dir),
-                           load_or_generate_packing(inner, dir)};
-  }();
-  return p;
-}
 
 ElasticBearingConfig static_config() {
   ElasticBearingConfig c;
