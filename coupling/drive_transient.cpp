@@ -57,6 +57,14 @@ DriveSignal BearingCircuit::drive_transient(const DriveSettings& drive, electric
   // nanoampere) is far below both, and above what the dense solves' rounding reaches at the
   // restarts (the default 1e-12 is not).
   options.absolute_tolerance = 1e-9;
+  // ngspice's Newton test on the branch currents: the source passes (C_wf + C_wr)·(V_dc/3)/
+  // t_rise at an edge (9 A in 6208_inverter.toml), and a nanoampere there is below what the
+  // matrix of milliohm metallic contacts beside picofarad films holds, so ngspice cut its
+  // step to 1e-20 s at the edges of shorted bearings (docs/model.md §14.3): a millionth of
+  // the edge current (9 µA here; a discharge ends at drive.extinction_current, 1 mA).
+  const double edge_current = (drive.motor.winding_frame + drive.motor.winding_rotor) *
+                              drive.inverter.dc_link_voltage / 3.0 / drive.inverter.rise_time;
+  options.current_tolerance = 1e-6 * edge_current;
   const double elapsed = from ? from->elapsed : 0.0;
   electrics::add_motor(
       net, drive.motor,

@@ -56,7 +56,8 @@ TransientSolution Backend::solve_transient(const Network&, const TransientOption
 std::vector<double> transient_times(const TransientOptions& o) {
   if (!(o.step > 0.0) || !(o.stop_time >= o.step) || !std::isfinite(o.stop_time))
     throw std::invalid_argument("electrics: a transient needs 0 < step <= stop_time, finite");
-  if (!(o.relative_tolerance > 0.0) || !(o.absolute_tolerance > 0.0))
+  if (!(o.relative_tolerance > 0.0) || !(o.absolute_tolerance > 0.0) ||
+      !(o.current_tolerance >= 0.0))
     throw std::invalid_argument("electrics: a transient's tolerances must be positive");
   const auto steps = static_cast<std::size_t>(std::floor(o.stop_time / o.step + 1e-9));
   std::vector<double> times(steps + 1);

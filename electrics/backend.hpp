@@ -93,7 +93,10 @@ struct TransientOptions {
   double step = 0.0;       // [s] the solution is reported at k·step, k = 0 .. stop/step
   double relative_tolerance = 1e-8;
   double absolute_tolerance = 1e-12;  // [V] and [A]
-  std::vector<BreakdownGap> gaps{};   // none: a linear network throughout
+  // [A] ngspice's abstol, its Newton test on the branch currents, where > 0 (else
+  // absolute_tolerance): a drive's sources pass amperes at the edges (docs/model.md §14.3).
+  double current_tolerance = 0.0;
+  std::vector<BreakdownGap> gaps{};  // none: a linear network throughout
   // By NodeId (node_count() values, ground's ignored): the state at t = 0; empty: from rest.
   std::vector<double> initial_voltages{};
 };

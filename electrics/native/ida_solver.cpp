@@ -278,9 +278,20 @@ bool consistent_values(const LinearDae& dae, double t, const std::vector<bool>& 
       rhs[Eigen::Index(i)] -= differential[j] ? g * x[j] : c * slope[j];
     }
   }
+  // Columns of slopes (farads) beside columns of values (siemens: a milliohm metallic contact
+  // is 1e4 S, a femtofarad film 1e-15 F) differ by 1e19: scaled to a largest entry of 1 per
+  // column, then per row, before the LU, or its rank test would call the slopes' columns
+  // zero (docs/model.md §14.3).
+  const Eigen::VectorXd column_scale = m.cwiseAbs().colwise().maxCoeff().transpose();
+  if ((column_scale.array() == 0.0).any()) return false;
+  m = m * column_scale.cwiseInverse().asDiagonal();
+  const Eigen::VectorXd row_scale = m.cwiseAbs().rowwise().maxCoeff();
+  if ((row_scale.array() == 0.0).any()) return false;
+  m = row_scale.cwiseInverse().asDiagonal() * m;
+  rhs = rhs.cwiseQuotient(row_scale);
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(m);
   if (!lu.isInvertible()) return false;
-  const Eigen::VectorXd z = lu.solve(rhs);
+  const Eigen::VectorXd z = lu.solve(rhs).cwiseQuotient(column_scale);
   for (std::size_t j = 0; j < n; ++j) (differential[j] ? slope[j] : x[j]) = z[Eigen::Index(j)];
   return true;
 }

@@ -97,9 +97,11 @@ Deck make_transient_deck(const Network& network, const TransientOptions& options
   const double reltol = options.gaps.empty()
                             ? options.relative_tolerance
                             : std::max(options.relative_tolerance, kGapRelativeTolerance);
-  deck.extra_cards = {".options reltol=" + spice_number(reltol) +
-                      " abstol=" + spice_number(options.absolute_tolerance) + " vntol=" +
-                      spice_number(options.absolute_tolerance) + " chgtol=1e-22 trtol=1"};
+  const double abstol =
+      options.current_tolerance > 0.0 ? options.current_tolerance : options.absolute_tolerance;
+  deck.extra_cards = {
+      ".options reltol=" + spice_number(reltol) + " abstol=" + spice_number(abstol) +
+      " vntol=" + spice_number(options.absolute_tolerance) + " chgtol=1e-22 trtol=1"};
   add_breakdown_gaps(deck, network, options.gaps);
   // The state at t = 0, which `uic` takes as it is; the sources' DC values their values then
   // (ngspice reads a DC value that is not the waveform's at 0 as an error of the deck).

@@ -245,6 +245,59 @@ TEST(InverterScene, NgspiceAndNativeDriveTransientsAgreeOnTheDischarges) {
   for (const fs::path& f : folders) fs::remove_all(f);
 }
 
+// At 60 rad/s the loaded balls run in mixed films: their milliohm asperity contacts short
+// the bearing beside the unloaded balls' picofarad films. Both transients run every window
+// (the native consistent start's dense solve had its columns of farads and siemens 19
+// decades apart; ngspice cut its step to 1e-20 s at the drive's edges, its current
+// tolerance a nanoampere of the edges' amperes: docs/model.md §14.3), and they agree on the
+// bearing's voltage, a divider of the edges' currents C_wr·dv/dt over the metallic resistance.
+TEST(InverterScene, AShortedBearingRunsEveryWindowInBothBackends) {
+  const std::string slow = "run --quiet " + kInverter +
+                           " --set rings.particles=3000 --set time.dt=2e-8"
+                           " --set shaft.speed=60 --set drive.periods=2 ";
+  std::map<std::string, bearingsim::output::H5File> runs;
+  std::vector<fs::path> folders;
+  for (const std::string backend : {"native", "ngspice"}) {
+    const fs::path out = fresh_dir("inverter_shorted_" + backend);
+    const CliResult r = cli(slow + "--electrical " + backend + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(out / "summary.json");
+    const json d = json::parse(in)["discharges"];
+    EXPECT_EQ(d["errors"], 0) << backend << ": " << d.value("error", "");
+    EXPECT_EQ(d["windows"], 6) << backend;
+    EXPECT_EQ(d["count"], 0) << backend;  // shorted: no film reaches its threshold
+    runs.emplace(backend, bearingsim::output::H5File::open_read_only(out / "results.h5"));
+    folders.push_back(out);
+  }
+  const auto v_n = runs.at("native").read_double_dataset("/observables/drive/bearing_voltage");
+  const auto v_s = runs.at("ngspice").read_double_dataset("/observables/drive/bearing_voltage");
+  ASSERT_EQ(v_n.values.size(), v_s.values.size());
+  double largest = 0.0;
+  for (double v : v_n.values) largest = std::max(largest, std::abs(v));
+  EXPECT_GT(largest, 0.0);
+  EXPECT_LT(largest, 1e-3);  // microvolts: the films never see their volts
+  // On an edge, both carry the same voltage; between edges, none (the short's R·C is
+  // femtoseconds), but for ngspice's trapezoidal ringing of its stiffest capacitors.
+  double worst_edge = 0.0, worst_between = 0.0;
+  int edges = 0;
+  for (std::size_t k = 0; k < v_n.values.size(); ++k) {
+    if (std::abs(v_n.values[k]) > 0.01 * largest) {
+      ++edges;
+      worst_edge = std::max(worst_edge, std::abs(v_s.values[k] / v_n.values[k] - 1.0));
+    } else {
+      worst_between = std::max(worst_between, std::abs(v_s.values[k]));
+    }
+  }
+  EXPECT_GT(edges, 6);
+  EXPECT_LT(worst_edge, 1e-5);
+  EXPECT_LT(worst_between, 0.01 * largest);
+  std::printf(
+      "shorted bearing: %.3g V on %d edge points, ngspice vs native within %.3g there; "
+      "between edges below %.3g V\n",
+      largest, edges, worst_edge, worst_between);
+  for (const fs::path& f : folders) fs::remove_all(f);
+}
+
 // drive.inherit_charge: each window after the first goes on from the last one's end — the
 // bearing's voltage at its start is the voltage the last window left (the rotor's charge),
 // the first window alone starts from rest. lubrication.recovery_time: fewer discharges (a

@@ -177,3 +177,25 @@ TEST(Transient, ConsistentValuesOfARampedRcByOneDirectSolve) {
   EXPECT_FALSE(bearingsim::electrics::consistent_values(dae, t, {false, false, false}, y, slope));
   EXPECT_EQ(y[0], 7.0);
 }
+
+// The same ramped RC with a milliohm resistor and a femtofarad capacitor, as a metallic
+// asperity contact beside a film: the slope's column of C (1e-15 F) and the values' columns
+// of G (1e4 S) differ by 19 decades, which an unscaled LU's rank test calls singular; the
+// consistent values are the closed form's all the same.
+TEST(Transient, ConsistentValuesWhereSiemensAndFaradsDifferByNineteenDecades) {
+  const double R = 1e-4, C = 1e-15, k = 1e6, t = 2e-6, v0 = 0.5;
+  bearingsim::electrics::LinearDae dae;
+  dae.size = 3;
+  dae.capacitance = {0, 0, 0, 0, C, 0, 0, 0, 0};
+  dae.conductance = {1 / R, -1 / R, 1, -1 / R, 1 / R, 0, 1, 0, 0};
+  dae.source = [&](double time, std::span<double> b) {
+    b[0] = 0.0;
+    b[1] = 0.0;
+    b[2] = k * time;
+  };
+  std::vector<double> x = {0.0, v0, 0.0}, slope = {k, 0.0, 0.0};
+  ASSERT_TRUE(bearingsim::electrics::consistent_values(dae, t, {false, true, false}, x, slope));
+  EXPECT_NEAR(x[0], k * t, 1e-12);
+  EXPECT_NEAR(x[2], -(k * t - v0) / R, 1e-12 * (k * t - v0) / R);
+  EXPECT_NEAR(slope[1], (k * t - v0) / (R * C), 1e-9 * (k * t - v0) / (R * C));
+}
