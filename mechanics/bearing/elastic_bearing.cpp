@@ -326,7 +326,8 @@ void ElasticBearing::forces(const Law& law) {
       NeighbourList& list = lists_[race][b];
       const double xb = e.ball_x[b], yb = e.ball_y[b];
       const double vxb = e.ball_vx[b], vyb = e.ball_vy[b], wb = e.ball_w[b];
-      double fx = 0.0, fy = 0.0, torque = 0.0, radial_load = 0.0;
+      BallRaceSums sums;
+      double radial_load = 0.0;
       int count = 0;
       // kFlat: the ball has a spall; its contacts take the flattened ball's geometry
       // (ball_flat.hpp), with the contact point's lever (rx, ry) from the ball's centre.
@@ -360,14 +361,7 @@ void ElasticBearing::forces(const Law& law) {
           const double vt = -vx * ny + vy * nx;
           const ContactForce f = contact_force<Law, kFriction, kDamping>(
               law, r.with_ball[s], mu, delta, vn, vt, dt, list.tangential[k]);
-          const double Fx = f.normal * nx - f.tangential * ny;
-          const double Fy = f.normal * ny + f.tangential * nx;
-          fx += Fx;
-          fy += Fy;
-          if constexpr (kFlat)
-            torque += rx * Fy - ry * Fx;
-          else
-            torque -= ball_arm * f.tangential;
+          const auto [Fx, Fy] = sums.add<kFlat>(f, c, ball_arm);
           bb.add_force(std::size_t(i), -Fx, -Fy, -particle_arm * f.tangential);
           if constexpr (kRecord) {
             const double cx = px[i] + nx * particle_arm, cy = py[i] + ny * particle_arm;
@@ -386,9 +380,9 @@ void ElasticBearing::forces(const Law& law) {
         contacts.template operator()<true>();
       else
         contacts.template operator()<false>();
-      e.ball_fx[b] += fx;
-      e.ball_fy[b] += fy;
-      e.ball_torque[b] += torque;
+      e.ball_fx[b] += sums.fx;
+      e.ball_fy[b] += sums.fy;
+      e.ball_torque[b] += sums.torque;
       if constexpr (kRecord) record_race_load(race, b, radial_load, count);
     }
   }

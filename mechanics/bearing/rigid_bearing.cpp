@@ -131,7 +131,7 @@ void RigidBearing::forces(const Law& law) {
       NeighbourList& list = lists_[race][b];
       const double xb = e.ball_x[b], yb = e.ball_y[b];
       const double vxb = e.ball_vx[b], vyb = e.ball_vy[b], wb = e.ball_w[b];
-      double fx = 0.0, fy = 0.0, torque = 0.0;
+      BallRaceSums sums;
       double radial_load = 0.0;
       int count = 0;
       // kFlat: the ball has a spall; its contacts take the flattened ball's geometry
@@ -189,14 +189,7 @@ void RigidBearing::forces(const Law& law) {
             f = contact_force<Law, kFriction, kDamping>(law, r.with_ball[s], mu, delta, vn, vt, dt,
                                                         list.tangential[k]);
           }
-          const double Fx = f.normal * nx - f.tangential * ny;
-          const double Fy = f.normal * ny + f.tangential * nx;
-          fx += Fx;
-          fy += Fy;
-          if constexpr (kFlat)
-            torque += rx * Fy - ry * Fx;
-          else
-            torque -= ball_arm * f.tangential;
+          const auto [Fx, Fy] = sums.add<kFlat>(f, c, ball_arm);
           if constexpr (kRecord) {
             const double cx = px + nx * (r.radius[s] - 0.5 * delta);
             const double cy = py + ny * (r.radius[s] - 0.5 * delta);
@@ -213,12 +206,12 @@ void RigidBearing::forces(const Law& law) {
         contacts.template operator()<true>();
       else
         contacts.template operator()<false>();
-      e.ball_fx[b] += fx;
-      e.ball_fy[b] += fy;
-      e.ball_torque[b] += torque;
+      e.ball_fx[b] += sums.fx;
+      e.ball_fy[b] += sums.fy;
+      e.ball_torque[b] += sums.torque;
       if (inner) {
-        e.shaft_fx -= fx;
-        e.shaft_fy -= fy;
+        e.shaft_fx -= sums.fx;
+        e.shaft_fy -= sums.fy;
       }
       if constexpr (kRecord) record_race_load(race, b, radial_load, count);
     }

@@ -47,6 +47,31 @@ double add_contact_energy(const Law& law, const PairConstants& pair, double delt
   return e;
 }
 
+// One ball's contacts with one race's particles, summed as both bearing models' contact
+// loops need them: the force on the ball in world components and its torque about the
+// ball's centre. A spalled ball's force acts at the contact point's lever (rx, ry); a round
+// ball's tangential force at its arm r_b − δ/2 (docs/model.md §2.5, §10.2).
+struct BallRaceSums {
+  double fx = 0.0, fy = 0.0, torque = 0.0;
+  struct WorldForce {
+    double x, y;
+  };
+  // Adds one contact's force (normal along c's n, from the particle to the ball) and
+  // returns it in world components: what the particle takes back with the opposite sign.
+  template <bool kFlat>
+  WorldForce add(const ContactForce& f, const FlatContact& c, double ball_arm) {
+    const double Fx = f.normal * c.nx - f.tangential * c.ny;
+    const double Fy = f.normal * c.ny + f.tangential * c.nx;
+    fx += Fx;
+    fy += Fy;
+    if constexpr (kFlat)
+      torque += c.rx * Fy - c.ry * Fx;
+    else
+      torque -= ball_arm * f.tangential;
+    return {Fx, Fy};
+  }
+};
+
 struct RollingElements {
   // Masses from the materials; balls at ψ = phase + 2πk/Z from the load direction, cage
   // elements half-way between them, all on the pitch circle and at rest. The shaft's mass
