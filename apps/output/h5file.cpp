@@ -80,6 +80,18 @@ void write_static(const FileState& s, std::string_view path, const void* data, s
   }
 }
 
+// The extent of a dataspace, one entry a dimension (none for a scalar).
+std::vector<hsize_t> extent_dims(const FileState& s, hid_t space, const std::string& p) {
+  const int rank = H5Sget_simple_extent_ndims(space);
+  if (rank < 0) fail(s.name, "cannot read the shape of '" + p + "'");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0) {
+    check(H5Sget_simple_extent_dims(space, dims.data(), nullptr), s.name,
+          "cannot read the shape of '" + p + "'");
+  }
+  return dims;
+}
+
 template <class T>
 Array<T> read_array(const FileState& s, const std::string& p, H5T_class_t want,
                     const char* want_text) {
@@ -91,13 +103,7 @@ Array<T> read_array(const FileState& s, const std::string& p, H5T_class_t want,
   }
   Handle space(check_id(H5Dget_space(ds.get()), s.name, "cannot read the shape of '" + p + "'"),
                H5Sclose);
-  const int rank = H5Sget_simple_extent_ndims(space.get());
-  if (rank < 0) fail(s.name, "cannot read the shape of '" + p + "'");
-  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
-  if (rank > 0) {
-    check(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr), s.name,
-          "cannot read the shape of '" + p + "'");
-  }
+  const std::vector<hsize_t> dims = extent_dims(s, space.get(), p);
   const hssize_t points = H5Sget_simple_extent_npoints(space.get());
   if (points < 0) fail(s.name, "cannot read the shape of '" + p + "'");
 
@@ -581,13 +587,7 @@ Shape H5File::dataset_shape(std::string_view path) const {
   Handle ds = open_dataset(s, p);
   Handle space(check_id(H5Dget_space(ds.get()), s.name, "cannot read the shape of '" + p + "'"),
                H5Sclose);
-  const int rank = H5Sget_simple_extent_ndims(space.get());
-  if (rank < 0) fail(s.name, "cannot read the shape of '" + p + "'");
-  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
-  if (rank > 0) {
-    check(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr), s.name,
-          "cannot read the shape of '" + p + "'");
-  }
+  const std::vector<hsize_t> dims = extent_dims(s, space.get(), p);
   return Shape(dims.begin(), dims.end());
 }
 
