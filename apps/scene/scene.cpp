@@ -484,7 +484,8 @@ std::vector<KeySpec> make_keys() {
        "\"rest\"",
        "-",
        "rest: balls on the pitch circle, the load ramped on over load.ramp; equilibrium: start "
-       "from the static equilibrium under the full load, solved directly (KINSOL), with no "
+       "from the static equilibrium under the full load, solved directly (rigid rings: KINSOL, "
+       "docs/model.md §5.4; elastic rings: Newton with a sparse Cholesky, §5.6), with no "
        "settling transient (load.ramp is then ignored).",
        {"rest", "equilibrium"}},
       {"time.stop_when_settled", K::boolean, "false", "-",
