@@ -248,6 +248,7 @@ int cases_command(const CliOptions& o, bool is_study) {
   const app::Shard parts = o.shard.empty() ? app::Shard{} : app::parse_shard(o.shard);
   if (o.jobs < 1) return fail(app::exit_bad_input, "--jobs must be >= 1");
   int code = 0;
+  const auto started = std::filesystem::file_time_type::clock::now();
   if (is_study) {
     app::StudyOptions options;
     options.out_dir = o.out_dir;
@@ -269,7 +270,12 @@ int cases_command(const CliOptions& o, bool is_study) {
   // The table (and so the report) is rank 0's, and no shard's.
   const bool table = app::cluster_rank().rank == 0 && !parts.active();
   app::finish_cluster();
-  if (!o.with_report || !table || (is_study && code != 0)) return code;
+  // A study whose reference failed writes no table: there is nothing to draw (an older
+  // study.json in the folder is not this run's).
+  const std::filesystem::path study_table = std::filesystem::path(o.out_dir) / "study.json";
+  const bool study_drawn = !is_study || (std::filesystem::exists(study_table) &&
+                                         std::filesystem::last_write_time(study_table) >= started);
+  if (!o.with_report || !table || !study_drawn) return code;
   const int report_code = app::make_report(o.out_dir, o.quiet);
   return code != 0 ? code : report_code;
 }

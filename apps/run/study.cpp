@@ -28,11 +28,14 @@ double relative(double value, double reference) {
 }
 
 // The largest difference of the per-ball loads, as a fraction of the reference's Qmax.
+// None when either summary lacks them (a case that wrote no summary).
 double distribution_error(const json& run, const json& reference) {
-  const json& a = run["load_distribution"]["Q_N"];
-  const json& b = reference["load_distribution"]["Q_N"];
+  const json::json_pointer loads("/load_distribution/Q_N");
+  if (!run.contains(loads) || !reference.contains(loads)) return std::nan("");
+  const json& a = run[loads];
+  const json& b = reference[loads];
   if (!a.is_array() || !b.is_array() || a.size() != b.size()) return std::nan("");
-  const double qmax = reference["load_distribution"]["Qmax_N"].get<double>();
+  const double qmax = number_at(reference, "/load_distribution/Qmax_N");
   double worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i)
     worst = std::max(worst, std::abs(a[i].get<double>() - b[i].get<double>()) / qmax);
@@ -83,10 +86,11 @@ int write_study_table(const std::filesystem::path& out_dir,
     row["peak_error"] = relative(first_peak(s), first_peak(reference));
     row["wall_s"] = number_at(s, "/timing/wall_s");
     row["loop_s"] = number_at(s, "/timing/loop_s");
-    // The figure a run is judged by: its worst error among Qmax and mean R.
-    double worst = 0.0;
+    // The figure a run is judged by: its worst error among Qmax and mean R; none for a run
+    // that did not complete (its partial numbers are no accuracy).
+    double worst = o.status == "complete" ? 0.0 : std::nan("");
     for (const char* key : {"Qmax_error", "R_mean_error"})
-      if (row[key].is_number() && std::isfinite(row[key].get<double>()))
+      if (o.status == "complete" && row[key].is_number() && std::isfinite(row[key].get<double>()))
         worst = std::max(worst, row[key].get<double>());
     row["error"] = worst;
     for (auto& [k, v] : row.items())

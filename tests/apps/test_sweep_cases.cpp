@@ -200,3 +200,28 @@ TEST(SweepCases, StudyWithTwoJobsGivesTheSameErrors) {
       EXPECT_EQ(a[key], b[key]) << key;
   }
 }
+
+TEST(SweepCases, StudyCaseThatFailsHasNoErrorFigure) {
+  // A case refused at set-up (a step above the stable limit) is a row with its status and
+  // no error figure: an error of 0 would put the failed run on the Pareto front's best end.
+  const std::string scene =
+      std::string(BEARINGSIM_TEST_DATA_DIR) + "/scenes/6208_rigid_static.toml";
+  const fs::path out = fresh_dir("study_failed_case");
+  const CliResult r = cli("study " + scene +
+                          " --vary time.dt=2e-8,1e-5 --set rings.particles=3000 "
+                          "--set output.effective_law=false --quiet --out " +
+                          out.string());
+  EXPECT_EQ(r.code, 2) << r.err;  // the failed case's own code (bad input)
+  std::ifstream in(out / "study.json");
+  const json table = json::parse(in);
+  ASSERT_EQ(table["runs"].size(), 2u);
+  const json& good = table["runs"][0];
+  const json& bad = table["runs"][1];
+  EXPECT_EQ(good["status"], "complete");
+  EXPECT_TRUE(good["error"].is_number());
+  EXPECT_TRUE(good["pareto"].get<bool>());
+  EXPECT_NE(bad["status"], "complete");
+  EXPECT_TRUE(bad["error"].is_null()) << bad.dump();
+  EXPECT_FALSE(bad["pareto"].get<bool>());
+  fs::remove_all(out);
+}
