@@ -192,6 +192,17 @@ void explain_sidebands(Diagnosis& d, const BearingFrequencies& f) {
     }
 }
 
+// The envelope band's lower edge: band_floor_factor times the highest characteristic line.
+double band_floor_hz(const BearingFrequencies& f, const DiagnosisSettings& settings) {
+  double highest = 0.0;
+  for (const LineSpec& l : characteristic_lines(f)) highest = std::max(highest, l.expected_hz);
+  return settings.band_floor_factor * highest;
+}
+
+bool band_fixed(const DiagnosisSettings& settings) {
+  return settings.band_low_hz > 0.0 && settings.band_high_hz > settings.band_low_hz;
+}
+
 }  // namespace
 
 Diagnosis diagnose(std::span<const double> samples, double rate_hz, const BearingFrequencies& f,
@@ -203,12 +214,10 @@ Diagnosis diagnose(std::span<const double> samples, double rate_hz, const Bearin
   const std::size_t segment = segment_length(n, rate_hz, f, settings);
   d.direct = welch_spectrum(samples, rate_hz, segment);
   const std::vector<LineSpec> lines = characteristic_lines(f);
-  double highest = 0.0;
-  for (const LineSpec& l : lines) highest = std::max(highest, l.expected_hz);
-  if (settings.band_low_hz > 0.0 && settings.band_high_hz > settings.band_low_hz) {
+  if (band_fixed(settings)) {
     d.band = {settings.band_low_hz, settings.band_high_hz, 0.0};
   } else {
-    d.band = most_impulsive_band(samples, rate_hz, settings.band_floor_factor * highest,
+    d.band = most_impulsive_band(samples, rate_hz, band_floor_hz(f, settings),
                                  settings.kurtogram_levels);
   }
   d.envelope = envelope_spectrum(samples, rate_hz, d.band, segment, settings.squared_envelope);
@@ -272,6 +281,22 @@ std::vector<double> impact_times(std::span<const double> samples, double rate_hz
   return times;
 }
 
+std::vector<double> moving_average(std::span<const double> samples, std::size_t window) {
+  if (window <= 1) return {samples.begin(), samples.end()};
+  if (samples.size() < window) return {};
+  std::vector<double> out(samples.size() - window + 1);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    double sum = 0.0;
+    bool open = false;
+    for (std::size_t j = i; j < i + window; ++j) {
+      if (!std::isfinite(samples[j])) open = true;
+      sum += samples[j];
+    }
+    out[i] = open ? std::numeric_limits<double>::infinity() : sum / double(window);
+  }
+  return out;
+}
+
 ImpactTiming impact_timing(std::span<const double> times_s, double expected_hz, double tolerance) {
   ImpactTiming t;
   t.impacts = int(times_s.size());
@@ -308,15 +333,35 @@ Diagnosis diagnose_against_baseline(std::span<const double> samples,
                                     std::span<const double> baseline, double rate_hz,
                                     const BearingFrequencies& f,
                                     const DiagnosisSettings& settings) {
-  Diagnosis d = diagnose(samples, rate_hz, f, settings);
-  if (baseline.size() < 16 || d.direct.empty()) return d;
+  if (baseline.size() < 16) return diagnose(samples, rate_hz, f, settings);
+  // The envelope band where the run is more impulsive than the baseline: the run's own most
+  // impulsive band may be the healthy bearing's (the chatter of the load zone's edge balls).
+  DiagnosisSettings in_band = settings;
+  Band band;
+  if (!band_fixed(settings)) {
+    band = most_impulsive_band_against(samples, baseline, rate_hz, band_floor_hz(f, settings),
+                                       settings.kurtogram_levels);
+    in_band.band_low_hz = band.low_hz;
+    in_band.band_high_hz = band.high_hz;
+  }
+  Diagnosis d = diagnose(samples, rate_hz, f, in_band);
+  d.settings = settings;
+  if (!band_fixed(settings)) d.band = band;
+  if (d.direct.empty()) return d;
   d.against_baseline = true;
   const std::size_t segment = segment_length(samples.size(), rate_hz, f, settings);
   d.baseline_direct = welch_spectrum(baseline, rate_hz, segment);
   d.baseline_envelope =
       envelope_spectrum(baseline, rate_hz, d.band, segment, settings.squared_envelope);
-  d.impact_threshold = impact_threshold(baseline, settings.impact_sign);
-  d.impact_times_s = impact_times(samples, rate_hz, d.impact_threshold, settings.impact_sign);
+  // The signal impacts on the averaged signal, timed at the middle of their window.
+  const std::size_t longest = std::min(samples.size(), baseline.size()) / 4;
+  d.impact_window = std::clamp<std::size_t>(
+      std::size_t(std::lround(std::max(0.0, settings.impact_window_s) * rate_hz)), 1, longest);
+  const std::vector<double> averaged = moving_average(samples, d.impact_window);
+  d.impact_threshold =
+      impact_threshold(moving_average(baseline, d.impact_window), settings.impact_sign);
+  d.impact_times_s = impact_times(averaged, rate_hz, d.impact_threshold, settings.impact_sign);
+  for (double& t : d.impact_times_s) t += 0.5 * double(d.impact_window - 1) / rate_hz;
   if (d.band.high_hz > d.band.low_hz) {
     auto squared_envelope = [&](std::span<const double> x) {
       std::vector<double> e = band_envelope(x, rate_hz, d.band.low_hz, d.band.high_hz);

@@ -95,6 +95,11 @@ struct DiagnosisSettings {
   double rise_db = 6.0;
   int min_impacts = 5;
   double impact_alpha = 1e-3;
+  // The signal impacts are counted on the signal and the baseline averaged over this window
+  // (at least one sample): a ball's contact lost over a spall lasts longer than the
+  // chatter of the balls at the load zone's edges, which flick in and out of contact from
+  // one sample to the next (docs/model.md §11.3). 0.1 ms: a 1 mm spall crossed at ~7 m/s.
+  double impact_window_s = 1e-4;
   // +1: an impact raises the signal (resistance, |Z|: a ball losing its contact); −1: it
   // lowers it (conductance).
   int impact_sign = +1;
@@ -114,6 +119,7 @@ struct Diagnosis {
   // their thresholds and times [s from the first sample].
   bool against_baseline = false;
   Spectrum baseline_direct, baseline_envelope;
+  std::size_t impact_window = 1;  // samples averaged before the signal impacts are counted
   double impact_threshold = 0.0, envelope_impact_threshold = 0.0;
   std::vector<double> impact_times_s, envelope_impact_times_s;
 };
@@ -135,15 +141,20 @@ Diagnosis diagnose(std::span<const double> samples, double rate_hz, const Bearin
 std::vector<double> impact_times(std::span<const double> samples, double rate_hz, double threshold,
                                  int sign = +1);
 
+// The mean of each run of `window` consecutive samples (n − window + 1 of them; the samples
+// themselves for window ≤ 1); a run holding a non-finite sample (an open circuit) is infinite.
+std::vector<double> moving_average(std::span<const double> samples, std::size_t window);
+
 // The impacts' timing against one line: the largest resultant over f in
 // f0 ± max(tolerance·f0, 1/span) in steps of a twentieth of 1/span, and its
 // Rayleigh probability (Zar's approximation).
 ImpactTiming impact_timing(std::span<const double> times_s, double expected_hz, double tolerance);
 
 // The diagnosis against a baseline (the same bearing, load and speed without the fault;
-// docs/model.md §11.3): the run's own diagnosis, the baseline's spectra taken with the
-// run's band and segment, each line's rise over them, and the impacts beyond the baseline's
-// extreme timed at each line; the status then follows the baseline rule.
+// docs/model.md §11.3): the run's own diagnosis in the band where the run is most impulsive
+// relative to the baseline (unless the settings fix the band), the baseline's spectra taken
+// with that band and the run's segment, each line's rise over them, and the impacts beyond the
+// baseline's extreme timed at each line; the status then follows the baseline rule.
 Diagnosis diagnose_against_baseline(std::span<const double> samples,
                                     std::span<const double> baseline, double rate_hz,
                                     const BearingFrequencies& f,

@@ -116,19 +116,23 @@ std::vector<double> band_envelope(std::span<const double> samples, double rate_h
   return envelope;
 }
 
-Band most_impulsive_band(std::span<const double> samples, double rate_hz, double floor_hz,
-                         int levels) {
-  Band best;
+namespace {
+
+// The spectral kurtosis E|z|⁴/(E|z|²)² − 2 of the analytic signal of every band of the
+// dyadic tree over [floor_hz, 0.95·Nyquist] (levels 1..levels, 2^level bands each, in that
+// order); an empty list when the signal is too short or the floor above the top.
+std::vector<Band> band_tree(std::span<const double> samples, double rate_hz, double floor_hz,
+                            int levels) {
+  std::vector<Band> out;
   const std::size_t n = samples.size();
   const double top = 0.95 * 0.5 * rate_hz;
-  if (n < 8 || !(floor_hz < top)) return best;
+  if (n < 8 || !(floor_hz < top)) return out;
   const std::size_t padded = smooth_length_at_least(n);
   Eigen::FFT<double> fft;
   std::vector<std::complex<double>> spectrum;
   fft.fwd(spectrum, tapered(samples, padded));
   // The tapered ends are left out of the statistics.
   const std::size_t skip = n / 50;
-  best.kurtosis = -1e300;
   for (int level = 1; level <= levels; ++level) {
     const int count = 1 << level;
     const double width = (top - floor_hz) / count;
@@ -144,13 +148,43 @@ Band most_impulsive_band(std::span<const double> samples, double rate_hz, double
       const double count_used = double(n - 2 * skip);
       m2 /= count_used;
       m4 /= count_used;
-      if (!(m2 > 0.0)) continue;
-      const double sk = m4 / (m2 * m2) - 2.0;
-      if (sk > best.kurtosis) best = {low, high, sk};
+      const double sk = m2 > 0.0 ? m4 / (m2 * m2) - 2.0 : -1e300;
+      out.push_back({low, high, sk});
     }
   }
-  if (best.kurtosis == -1e300) best = {floor_hz, top, 0.0};
+  return out;
+}
+
+}  // namespace
+
+Band most_impulsive_band(std::span<const double> samples, double rate_hz, double floor_hz,
+                         int levels) {
+  const std::vector<Band> tree = band_tree(samples, rate_hz, floor_hz, levels);
+  if (tree.empty()) return {};
+  Band best{0.0, 0.0, -1e300};
+  for (const Band& b : tree)
+    if (b.kurtosis > best.kurtosis) best = b;
+  if (best.kurtosis == -1e300) return {floor_hz, 0.95 * 0.5 * rate_hz, 0.0};
   return best;
+}
+
+Band most_impulsive_band_against(std::span<const double> samples, std::span<const double> baseline,
+                                 double rate_hz, double floor_hz, int levels) {
+  const std::vector<Band> run = band_tree(samples, rate_hz, floor_hz, levels);
+  const std::vector<Band> base = band_tree(baseline, rate_hz, floor_hz, levels);
+  if (run.empty() || run.size() != base.size())
+    return most_impulsive_band(samples, rate_hz, floor_hz, levels);
+  std::size_t best = run.size();
+  for (std::size_t i = 0; i < run.size(); ++i) {
+    if (run[i].kurtosis == -1e300 || base[i].kurtosis == -1e300) continue;
+    if (best == run.size() ||
+        run[i].kurtosis - base[i].kurtosis > run[best].kurtosis - base[best].kurtosis)
+      best = i;
+  }
+  if (best == run.size()) return most_impulsive_band(samples, rate_hz, floor_hz, levels);
+  Band out = run[best];
+  out.baseline_kurtosis = base[best].kurtosis;
+  return out;
 }
 
 }  // namespace bearingsim::diagnosis

@@ -35,6 +35,7 @@ std::vector<double> band_envelope(std::span<const double> samples, double rate_h
 struct Band {
   double low_hz = 0.0, high_hz = 0.0;
   double kurtosis = 0.0;  // spectral kurtosis E|z|⁴/(E|z|²)² − 2 of the band's analytic signal
+  double baseline_kurtosis = 0.0;  // the same of the baseline (most_impulsive_band_against)
 };
 
 // The band, among a dyadic tree of bands over [floor_hz, 0.95·Nyquist] (levels 1..levels,
@@ -42,5 +43,11 @@ struct Band {
 // kurtosis): a reduced fast kurtogram (Antoni). A Gaussian noise band scores ≈ 0.
 Band most_impulsive_band(std::span<const double> samples, double rate_hz, double floor_hz,
                          int levels = 3);
+
+// Against a baseline (the same machine without the fault): the band of the same tree in which
+// the run's spectral kurtosis most exceeds the baseline's, the band where the fault adds
+// impulses, not where the healthy machine already has them (docs/model.md §11.3).
+Band most_impulsive_band_against(std::span<const double> samples, std::span<const double> baseline,
+                                 double rate_hz, double floor_hz, int levels = 3);
 
 }  // namespace bearingsim::diagnosis

@@ -110,6 +110,8 @@ json diagnosis_summary(std::span<const double> signal, double rate_hz,
   if (d.against_baseline) {
     out["baseline"] = {{"source", baseline.source},
                        {"samples", baseline.samples.size()},
+                       {"impact_window_samples", d.impact_window},
+                       {"envelope_band_kurtosis", d.band.baseline_kurtosis},
                        {"impact_threshold", d.impact_threshold},
                        {"impact_times_s", d.impact_times_s},
                        {"envelope_impact_threshold", d.envelope_impact_threshold},
@@ -117,11 +119,14 @@ json diagnosis_summary(std::span<const double> signal, double rate_hz,
     out["rule"]["rise_db"] = s.rise_db;
     out["rule"]["min_impacts"] = s.min_impacts;
     out["rule"]["impact_alpha"] = s.impact_alpha;
+    out["rule"]["impact_window_s"] = s.impact_window_s;
     out["rule"]["text"] =
         "against the baseline: shaft is detected when it stands threshold_db above its floor "
         "with a harmonic at harmonic_threshold_db and rose rise_db over the baseline's peak in "
         "the same window; FTF, BPFO, BPFI, BSF, 2xBSF when at least min_impacts impacts (the "
-        "signal beyond the baseline's extreme) are timed at the line (Rayleigh test over "
+        "signal averaged over impact_window_s beyond the baseline's extreme so averaged, or the "
+        "squared envelope beyond the baseline's largest, in the band where the run's spectral "
+        "kurtosis most exceeds the baseline's) are timed at the line (Rayleigh test over "
         "max(tolerance, one bin)) with probability below impact_alpha; unresolved as without a "
         "baseline";
   } else if (!baseline.problem.empty()) {

@@ -899,6 +899,16 @@ std::vector<KeySpec> make_keys() {
        "impacts' timing at it is chance is below this.",
        {},
        in_open_closed(0, 1)},
+      {"diagnosis.impact_window",
+       K::number,
+       "0.0001",
+       "s",
+       "Against a baseline: the signal and the baseline are averaged over this window before "
+       "the signal impacts are counted (a ball's contact lost over a spall outlasts the chatter "
+       "of the load zone's edge balls; docs/model.md §11.3); 0 or one sample period: no "
+       "averaging.",
+       {},
+       in_closed(0, 0.01)},
 
       {"output.interval",
        K::number,

@@ -90,6 +90,7 @@ void DiagnosisSummariser::write(const SummaryInputs& in, nlohmann::json& summary
   settings.rise_db = in.scene.number("diagnosis.rise_db");
   settings.min_impacts = int(in.scene.integer("diagnosis.min_impacts"));
   settings.impact_alpha = in.scene.number("diagnosis.impact_alpha");
+  settings.impact_window_s = in.scene.number("diagnosis.impact_window");
   settings.impact_sign = run.name == "conductance" ? -1 : +1;
   summary["diagnosis"] = diagnosis_summary(run.samples, el.sample_rate, kin, run.name, run.unit,
                                            el.statistics_from, &in.file, settings, baseline);

@@ -1,10 +1,10 @@
 // The diagnosis of whole runs (docs/studies.md, "Diagnosis"): 6208 rigid, Fr = −6 kN,
-// 500 rad/s, the physical models, 0.1 s (the shipped 0.3 s scenes shortened; the inner-race
-// spall whole), each against its healthy twin. The inner-race spall and the 6308 make their
-// twin (diagnosis.baseline = "healthy_twin", which the defect scenes set); the others share
-// one healthy run of the same bearing, load, speed and packing as --baseline (the twin they
-// would make, once). The expected lines are the kinematic frequencies of the bearing's
-// geometry, not numbers fitted to these runs.
+// 500 rad/s, the physical models, 0.1 s (the shipped 0.3 s scenes shortened), each against
+// its healthy twin. The 6308 and the 6205 make their twin (diagnosis.baseline =
+// "healthy_twin", which the defect scenes set); the 6208 runs share one healthy run of the
+// same bearing, load, speed and packing as --baseline (the twin they would make, once). The
+// expected lines are the kinematic frequencies of the bearing's geometry, not numbers fitted to
+// these runs.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -152,12 +152,11 @@ TEST(DiagnosisRuns, UnbalanceIsTheShaftLine) {
 }
 
 TEST(DiagnosisRuns, InnerRaceSpallIsBpfiNotBpfo) {
-  // The spall turns with the shaft through the load zone: a loaded ball loses its contact
-  // on it at BPFI, only in the load zone's half of each turn. The shipped 0.3 s: in 0.1 s
-  // its six contact losses are all at BPFI but too few for the rule (docs/studies.md).
-  const json s = run("inner", kScenes + "6208_defect_inner.toml");
-  EXPECT_NE(s["diagnosis"]["baseline"]["source"].get<std::string>().find("healthy_twin"),
-            std::string::npos);
+  // The spall turns with the shaft: the 2D ball bridges the 1 mm pit in the load zone's
+  // middle, but a ball near the load zone's edges loses its contact on it, at BPFI. In
+  // 0.1 s eight such losses, all in phase (docs/studies.md).
+  const json s = run("inner", kScenes + "6208_defect_inner.toml" + kShort + kAgainstHealthy +
+                                  shared_healthy_run().string());
   EXPECT_EQ(detected(s), std::vector<std::string>{"BPFI"});
   EXPECT_EQ(faults(s), std::vector<std::string>{"inner_race"});
   const json& bpfi = s["diagnosis"]["lines"]["BPFI"];
@@ -187,8 +186,7 @@ TEST(DiagnosisRuns, BallSpallIsTheBallAtTwiceItsSpinFrequency) {
 
 TEST(DiagnosisRuns, AnotherBearingAndSpeedWithoutTuning) {
   // The same spall in the catalogue's 6308 (8 balls, rings 1.8 times larger) at 300 rad/s
-  // and 8 kN: BPFO of its own kinematics, from its own healthy twin. (The 6205 at 800 rad/s
-  // and 3 kN does not show this spall: docs/studies.md.)
+  // and 8 kN: BPFO of its own kinematics, from its own healthy twin.
   const json s = run("6308", kScenes +
                                  "6208_defect_outer.toml --set bearing.name=6308 "
                                  "--set shaft.speed=300 --set load.Fr=-8000" +
@@ -196,6 +194,23 @@ TEST(DiagnosisRuns, AnotherBearingAndSpeedWithoutTuning) {
   const json& bpfo = s["diagnosis"]["lines"]["BPFO"];
   EXPECT_DOUBLE_EQ(bpfo["expected_hz"].get<double>(), s["kinematics"]["bpfo_hz"].get<double>());
   EXPECT_EQ(detected(s), std::vector<std::string>{"BPFO"});
+  EXPECT_NEAR(timed_hz(bpfo), bpfo["expected_hz"].get<double>(),
+              0.02 * bpfo["expected_hz"].get<double>());
+}
+
+TEST(DiagnosisRuns, ASmallerBearingFasterWithoutTuning) {
+  // The same spall in the catalogue's 6205 (9 balls of 7.9 mm) at 800 rad/s and 3 kN against
+  // its own twin. Its load zone's edge balls chatter (single samples +23 % in the twin) above
+  // the +11 % of a ball losing its contact at each pass: found by the averaged signal and the
+  // band where the run is more impulsive than the twin (docs/model.md §11.3).
+  const json s = run("6205", kScenes +
+                                 "6208_defect_outer.toml --set bearing.name=6205 "
+                                 "--set shaft.speed=800 --set load.Fr=-3000" +
+                                 kShort);
+  const json& bpfo = s["diagnosis"]["lines"]["BPFO"];
+  EXPECT_DOUBLE_EQ(bpfo["expected_hz"].get<double>(), s["kinematics"]["bpfo_hz"].get<double>());
+  EXPECT_EQ(detected(s), std::vector<std::string>{"BPFO"});
+  EXPECT_EQ(faults(s), std::vector<std::string>{"outer_race"});
   EXPECT_NEAR(timed_hz(bpfo), bpfo["expected_hz"].get<double>(),
               0.02 * bpfo["expected_hz"].get<double>());
 }

@@ -376,5 +376,104 @@ TEST(Baseline, ARotatingLoadIsTheShaftLineThatRoseOverTheBaseline) {
             line(d, "BPFO").timing.resultant);
 }
 
+// The chatter of the balls at the load zone's edges, schematically: a lightly loaded ball
+// flicking in and out of contact lifts R by `flick` on about half the samples, switching
+// every two or three samples, and now and then (one sample in 500) by `spike`.
+void add_edge_chatter(std::vector<double>& x, double flick, double spike, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  bool open = false;
+  for (double& v : x) {
+    if (u(gen) < 0.4) open = !open;
+    if (open) v += flick;
+    if (u(gen) < 0.002) v += spike;
+  }
+}
+
+TEST(Baseline, ContactLossesUnderTheEdgeBallsChatterAreFoundOnTheAveragedSignal) {
+  // A ball losing its contact over an outer-race spall at every pass (BPFO, in the phase of
+  // fewer loaded balls) for 14 samples lifts R by 10 (≈ 15 %), less than the single-sample
+  // chatter spikes of the healthy record (+6 flicks, +15 spikes): sample by sample few stand
+  // beyond the baseline's extreme, averaged over 0.1 ms (5 samples) the losses do, and only
+  // they.
+  const BearingFrequencies f = f6208();
+  auto healthy = [&](unsigned seed) {
+    std::vector<double> x = varying_compliance(5000, seed);
+    add_edge_chatter(x, 6.0, 15.0, seed + 1000);
+    return x;
+  };
+  std::vector<double> x = healthy(51);
+  const double duration = double(x.size()) / rate;
+  for (double t0 = 0.7 / f.bpfo_hz; t0 < duration; t0 += 1.0 / f.bpfo_hz) {
+    const auto first = std::size_t(t0 * rate);
+    for (std::size_t i = first; i < std::min(x.size(), first + 14); ++i) x[i] += 10.0;
+  }
+  const std::vector<double> base = healthy(151);
+  DiagnosisSettings sample_by_sample;
+  sample_by_sample.impact_window_s = 0.0;
+  const Diagnosis raw = diagnose_against_baseline(x, base, rate, f, sample_by_sample);
+  EXPECT_EQ(raw.impact_window, 1u);
+  EXPECT_LT(raw.impact_times_s.size(), std::size_t(raw.settings.min_impacts));
+  EXPECT_TRUE(std::find(raw.detected.begin(), raw.detected.end(), "BPFO") == raw.detected.end());
+  const Diagnosis d = diagnose_against_baseline(x, base, rate, f);
+  EXPECT_EQ(d.impact_window, 5u);
+  EXPECT_EQ(d.detected, std::vector<std::string>{"BPFO"})
+      << d.impact_times_s.size() << " impacts beyond " << d.impact_threshold << "; raw "
+      << raw.impact_times_s.size() << " beyond " << raw.impact_threshold;
+  EXPECT_NEAR(line(d, "BPFO").timing.frequency_hz, f.bpfo_hz, 0.02 * f.bpfo_hz);
+  // The healthy record against another: nothing, averaged or not.
+  for (const DiagnosisSettings& s : {sample_by_sample, DiagnosisSettings{}}) {
+    const Diagnosis h = diagnose_against_baseline(healthy(52), base, rate, f, s);
+    EXPECT_TRUE(h.detected.empty()) << h.detected.front();
+  }
+}
+
+TEST(MovingAverage, MeansOfConsecutiveSamplesAndAnOpenSampleOpensItsWindows) {
+  const std::vector<double> x = {1, 2, 3, std::numeric_limits<double>::infinity(), 5, 6, 7};
+  const std::vector<double> m = moving_average(x, 3);
+  ASSERT_EQ(m.size(), 5u);
+  EXPECT_DOUBLE_EQ(m[0], 2.0);
+  for (int i : {1, 2, 3}) EXPECT_TRUE(std::isinf(m[i])) << i;
+  EXPECT_DOUBLE_EQ(m[4], 6.0);
+  EXPECT_EQ(moving_average(x, 1).size(), x.size());
+}
+
+// Impacts ringing a resonance at f_res (decay ~0.2 ms) at random times, `count` per second.
+void add_random_rings(std::vector<double>& x, double f_res, double amplitude, double count,
+                      unsigned seed) {
+  std::mt19937 gen(seed);
+  const double duration = double(x.size()) / rate;
+  std::uniform_real_distribution<double> u(0.0, duration);
+  for (int k = 0; k < int(count * duration); ++k) {
+    const double t0 = u(gen);
+    for (auto i = std::size_t(std::ceil(t0 * rate)); i < x.size(); ++i) {
+      const double tau = double(i) / rate - t0;
+      if (tau > 2e-3) break;
+      x[i] += amplitude * std::exp(-5000.0 * tau) * std::sin(2 * pi * f_res * tau);
+    }
+  }
+}
+
+TEST(Kurtogram, AgainstABaselineItIsTheBandTheFaultAddsImpulsesIn) {
+  // Both records ring at 20 kHz now and then (the healthy machine's own impulses); the run
+  // also rings at 9 kHz at BPFO (add_impacts). Alone, the run's most impulsive band is the
+  // 20 kHz one (rarer impulses, higher kurtosis); against the baseline, the 9 kHz one.
+  auto healthy = [](unsigned seed) {
+    std::vector<double> x = noise(10000, 0.05, seed);
+    add_random_rings(x, 20000.0, 1.0, 30.0, seed + 7);
+    return x;
+  };
+  std::vector<double> x = healthy(61);
+  add_impacts(x, 283.6, 0.5, [](double) { return 1.0; });
+  const Band alone = most_impulsive_band(x, rate, 2000.0, 3);
+  EXPECT_GE(alone.high_hz, 20000.0);
+  EXPECT_LE(alone.low_hz, 20000.0);
+  const Band against = most_impulsive_band_against(x, healthy(62), rate, 2000.0, 3);
+  EXPECT_LE(against.low_hz, 9000.0);
+  EXPECT_GE(against.high_hz, 9000.0);
+  EXPECT_LT(against.high_hz, 20000.0);
+  EXPECT_GT(against.kurtosis, against.baseline_kurtosis);
+}
+
 }  // namespace
 }  // namespace bearingsim::diagnosis
