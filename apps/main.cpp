@@ -15,6 +15,7 @@
 #include "run/cases.hpp"
 #include "run/collect.hpp"
 #include "run/compare.hpp"
+#include "run/measurement.hpp"
 #include "run/memory_estimate.hpp"
 #include "run/report.hpp"
 #include "run/run.hpp"
@@ -51,6 +52,8 @@ struct CliOptions {
   bool markdown = false;
   std::string compare_a, compare_b;
   app::CompareOptions compare;
+  app::MeasurementOptions measurement;
+  std::string compare_out;
 };
 
 // The subcommands, by what they produce.
@@ -174,9 +177,23 @@ void add_info_commands(CLI::App& cli, CliOptions& o, Commands& c) {
   c.compare = cli.add_subcommand(
       "compare",
       "Two runs' summary numbers side by side with their relative differences; exit 0 when "
-      "all agree within --rtol, 1 otherwise");
+      "all agree within --rtol, 1 otherwise. With a .csv as B: a measured R(t), |Z|(t) or "
+      "|Z|(f) beside the run A, with error figures and spectral lines (written to "
+      "A/comparison.json)");
   c.compare->add_option("A", o.compare_a, "A results folder (or its summary.json)")->required();
-  c.compare->add_option("B", o.compare_b, "Another results folder (or summary.json)")->required();
+  c.compare
+      ->add_option("B", o.compare_b,
+                   "Another results folder (or summary.json), or a measurement (.csv)")
+      ->required();
+  c.compare->add_option("--from", o.measurement.from_s,
+                        "With a measurement: compare from this time [s] (default: the run's "
+                        "statistics window)");
+  c.compare
+      ->add_option("--lines", o.measurement.lines,
+                   "With a measurement: how many spectral lines to list")
+      ->capture_default_str();
+  c.compare->add_option("--out", o.compare_out,
+                        "With a measurement: the JSON file written (default A/comparison.json)");
   c.compare->add_option("--rtol", o.compare.rtol, "Relative tolerance")->capture_default_str();
   c.compare->add_option("--atol", o.compare.atol, "Absolute tolerance (for numbers near zero)")
       ->capture_default_str();
@@ -343,7 +360,15 @@ int dispatch(const Commands& c, CliOptions& o) {
     return 0;
   }
   if (*c.report) return app::make_report(o.report_dir, o.quiet);
-  if (*c.compare) return app::compare_command(o.compare_a, o.compare_b, o.compare, std::cout);
+  if (*c.compare && app::is_measurement_file(o.compare_b))
+    return app::measurement_compare_command(o.compare_a, o.compare_b, o.compare_out, o.measurement,
+                                            std::cout);
+  if (*c.compare) {
+    for (const char* option : {"--from", "--lines", "--out"})
+      if (c.compare->count(option) > 0)
+        throw app::SceneError(std::string(option) + ": only with a measurement (.csv) as B");
+    return app::compare_command(o.compare_a, o.compare_b, o.compare, std::cout);
+  }
   for (const CLI::App* sub : {c.run, c.netlist, c.sweep})
     if (*sub && sub->count("--electrical") > 0 && o.electrical.empty())
       return fail(app::exit_bad_input,

@@ -16,6 +16,7 @@
 
 #include "output/run_folder.hpp"
 #include "run/compare.hpp"
+#include "run/measurement.hpp"
 #include "run/run_command.hpp"
 #include "run/sweep.hpp"
 #include "scene/scene.hpp"
@@ -147,6 +148,25 @@ py::dict compare(const std::string& a, const std::string& b, double rtol, double
   return result;
 }
 
+// `bearingsim compare DIR MEASURED.csv`: comparison.json's content as JSON text, and the
+// figures as the CLI prints them.
+py::tuple compare_measurement(const std::string& dir, const std::string& csv,
+                              const std::string& out, double from_s, int lines) {
+  app::MeasurementOptions options;
+  options.from_s = from_s;
+  options.lines = lines;
+  std::string table, figures;
+  translating_errors([&] {
+    std::ostringstream text;
+    nlohmann::json written;
+    const int code = app::measurement_compare_command(dir, csv, out, options, text, &written);
+    table = text.str();
+    figures = written.dump();
+    return code;
+  });
+  return py::make_tuple(figures, table);
+}
+
 const char* type_name(app::KeyType type) {
   switch (type) {
     case app::KeyType::number:
@@ -192,6 +212,9 @@ PYBIND11_MODULE(_bearingsim, m) {
   m.def("compare", &compare, py::arg("a"), py::arg("b"), py::arg("rtol"), py::arg("atol"),
         "What `bearingsim compare A B` does: rows (quantity, a, b, relative, within), beyond, "
         "table");
+  m.def("compare_measurement", &compare_measurement, py::arg("dir"), py::arg("csv"), py::arg("out"),
+        py::arg("from_s"), py::arg("lines"),
+        "What `bearingsim compare DIR MEASURED.csv` does: comparison.json as JSON text, table");
   m.def("keys", &keys, "The scene key table (`bearingsim keys`)");
   m.def("keys_markdown", &app::scene_keys_markdown, "The key table as docs/keys.md's Markdown");
   m.def("version_line", &app::version_line, "What `bearingsim --version` prints");

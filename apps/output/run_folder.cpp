@@ -86,6 +86,7 @@ const std::vector<std::string>& run_file_names() {
                                                  "results.xdmf",
                                                  "run.log",
                                                  "report.html",
+                                                 "comparison.json",
                                                  "figures",
                                                  ".results.h5.partial",
                                                  ".results.h5.final.partial",

@@ -1357,9 +1357,80 @@ def fig_discharges(run: Run, figs: Figures):
     figs.save(fig, "discharges", "Bearing currents", caption)
 
 
+def _amplitude_spectrum(x, rate):
+    """One-sided amplitude spectrum as the run's (Hann, mean removed, a sine reads its
+    amplitude): the compare's lines are these spectra's maxima."""
+    x = np.asarray(x, float)
+    w = 0.5 * (1 - np.cos(2 * np.pi * np.arange(len(x)) / (len(x) - 1)))
+    a = np.abs(np.fft.rfft((x - x.mean()) * w)) / w.sum()
+    a[1:len(x) // 2 + (len(x) % 2)] *= 2
+    return np.fft.rfftfreq(len(x), 1 / rate), a
+
+
+def fig_measured(run: Run, figs: Figures):
+    """`bearingsim compare DIR MEASURED.csv` wrote DIR/comparison.json: the measurement over
+    the run's series (docs/measurements.md), and for a time series both spectra."""
+    path = run.dir / "comparison.json"
+    if not path.exists():
+        return
+    c = json.loads(path.read_text())
+    s, fg = c["series"], c["figures"]
+    sim = np.array([np.nan if v is None else v for v in s["simulated_ohm"]], float)
+    meas = np.asarray(s["measured_ohm"], float)
+    name = Path(str(c.get("measured", "measured"))).name
+    figures = (f"mean difference {si(fg['mean_difference_ohm'], 'Ω')}, RMS of the difference "
+               f"{si(fg['rms_difference_ohm'], 'Ω')}, RMS relative "
+               f"{num(100 * fg['rms_relative_difference'], 3)} %")
+    if c["kind"] == "spectrum":
+        f = np.asarray(s["frequency_hz"], float)
+        fig, (az, ap) = plt.subplots(2, 1, figsize=(7.5, 6.0), sharex=True, layout="constrained")
+        az.loglog(f, sim, "-", color="tab:blue", label="simulated (the run's parallel R–C)")
+        az.loglog(f, meas, "o", ms=4, color="tab:red", label=f"measured ({name})")
+        az.set_ylabel("|Z| [Ω]")
+        az.legend()
+        ap.semilogx(f, s["simulated_phase_deg"], "-", color="tab:blue")
+        if s.get("measured_phase_deg"):
+            ap.semilogx(f, s["measured_phase_deg"], "o", ms=4, color="tab:red")
+        ap.set_ylabel("phase [°]")
+        ap.set_xlabel("frequency f [Hz]")
+        eq = c.get("run_equivalent", {})
+        caption = (f"The measured impedance spectrum {name} against the run's, its |Z| and phase "
+                   f"at {si(eq.get('frequency_hz'), 'Hz')} taken as one parallel R–C "
+                   f"(R = {si(eq.get('resistance_ohm'), 'Ω')}, C = {si(eq.get('capacitance_F'), 'F')}; "
+                   f"exact at that frequency only): {figures}.")
+        figs.save(fig, "measured", "Measurement beside the run", caption)
+        return
+    t = np.asarray(s["time_s"], float)
+    label = "|Z|" if c["quantity"] == "impedance" else "R"
+    fig, (at, af) = plt.subplots(2, 1, figsize=(7.5, 6.4), layout="constrained")
+    at.plot(t * 1e3, sim, "-", lw=0.9, color="tab:blue", label="simulated")
+    at.plot(t * 1e3, meas, "-", lw=0.9, color="tab:red", alpha=0.8, label=f"measured ({name})")
+    at.set_xlabel("time t [ms]")
+    at.set_ylabel(f"{label} [Ω]")
+    at.legend()
+    rate = fg["grid_rate_hz"]
+    if c.get("lines", {}).get("computed"):
+        for y, color, what in ((sim, "tab:blue", "simulated"), (meas, "tab:red", "measured")):
+            fr, a = _amplitude_spectrum(y, rate)
+            af.plot(fr, a, "-", lw=0.9, color=color, label=what)
+        for line in c["lines"]["measured"]:
+            af.plot(line["frequency_hz"], line["amplitude"], "v", color="tab:red", ms=5)
+        for line in c["lines"]["simulated"]:
+            af.plot(line["frequency_hz"], line["amplitude"], "^", color="tab:blue", ms=5)
+        af.set_xlabel("frequency f [Hz]")
+        af.set_ylabel(f"amplitude of {label} [Ω]")
+        af.legend()
+    else:
+        af.set_axis_off()
+    caption = (f"{label}(t) of the run and of the measurement {name} on one grid "
+               f"({num(rate, 4)} Hz, from {si(fg['from_s'], 's')} to {si(fg['to_s'], 's')}), and "
+               f"their amplitude spectra with the strongest lines marked: {figures}.")
+    figs.save(fig, "measured", "Measurement beside the run", caption)
+
+
 RUN_FIGURES = (fig_load_distribution, fig_load_distribution_time, fig_history, fig_model,
                fig_resistance, fig_impedance, fig_bridge, fig_discharges, fig_spectrum,
-               fig_envelope_spectrum, fig_von_mises)
+               fig_envelope_spectrum, fig_von_mises, fig_measured)
 
 
 # ---------------------------------------------------------------------------------------
@@ -1953,7 +2024,7 @@ def _make(fn, target, figs: Figures, log) -> None:
 
 
 def _figure_names():
-    return ("load_distribution", "load_distribution_time", "history", "model", "resistance",
+    return ("load_distribution", "load_distribution_time", "history", "model", "resistance", "measured",
             "spectrum", "envelope_spectrum", "von_mises", "sweep_summary", "sweep_resistance_vs_load",
             "sweep_resistance", "sweep_spectrum", "sweep_load_distribution")
 

@@ -26,6 +26,7 @@ from .errors import BearingsimError, NotARunFolder, SceneError, SimulationError
 from .reader import Run, Sweep, load
 
 __all__ = ["run", "sweep", "load", "compare", "keys", "version", "Run", "Sweep", "Comparison",
+           "MeasurementComparison",
            "BearingsimError",
            "SceneError", "SimulationError", "NotARunFolder"]
 
@@ -187,12 +188,52 @@ class Comparison:
         return f"<Comparison: {len(self.rows)} numbers, {self.beyond} beyond the tolerance>"
 
 
-def compare(a, b, *, rtol: float = 1e-9, atol: float = 0.0) -> Comparison:
+class MeasurementComparison:
+    """A measurement beside a run (`bearingsim compare DIR MEASURED.csv`, docs/measurements.md):
+    `kind` ("time_series" or "spectrum"), `quantity` ("resistance" or "impedance"),
+    `figures` (mean, RMS of the difference, relative errors... as in comparison.json),
+    `lines` (time series: the strongest spectral lines of both), `series` (numpy arrays of
+    both on the common grid: time_s or frequency_hz, simulated_ohm, measured_ohm, and the
+    phases of a spectrum), `data` (all of comparison.json), `table` (and str()) what the CLI
+    prints, `path` the JSON file written."""
+
+    def __init__(self, data: dict, table: str, path: Path):
+        import numpy as np
+        self.data = data
+        self.kind = data["kind"]
+        self.quantity = data["quantity"]
+        self.figures = data["figures"]
+        self.lines = data.get("lines")
+        self.series = {k: np.array([np.nan if v is None else v for v in vs], dtype=float)
+                       for k, vs in data["series"].items()}
+        self.table = table
+        self.path = path
+
+    def __str__(self):
+        return self.table
+
+    def __repr__(self):
+        f = self.figures
+        return (f"<MeasurementComparison {self.kind} of {self.quantity}: {f['points']} points, "
+                f"RMS difference {f['rms_difference_ohm']:.4g} ohm>")
+
+
+def compare(a, b, *, rtol: float = 1e-9, atol: float = 0.0, start: float | None = None,
+            lines: int = 5, out=None):
     """Compares two results folders (or summary.json files) as `bearingsim compare A B
-    --rtol R --atol T` does; a Run works too. Raises SceneError for a folder without a
-    summary or a bad tolerance (the CLI's exit 2)."""
+    --rtol R --atol T` does (a Comparison); a Run works too. With a measurement file (.csv)
+    as b, as `bearingsim compare DIR MEASURED.csv [--from START] [--lines N] [--out OUT]`
+    does: writes OUT (default DIR/comparison.json) and returns a MeasurementComparison.
+    Raises SceneError for a folder without a summary, a bad tolerance or a bad measurement
+    file (the CLI's exit 2)."""
     def path(x):
         return os.fspath(x.folder if isinstance(x, Run) else x)
+    if os.fspath(b).lower().endswith(".csv"):
+        text, table = _compiled().compare_measurement(
+            path(a), os.fspath(b), "" if out is None else os.fspath(out),
+            -1.0 if start is None else float(start), int(lines))
+        written = Path(out) if out is not None else Path(path(a)) / "comparison.json"
+        return MeasurementComparison(json.loads(text), table, written)
     return Comparison(_compiled().compare(path(a), path(b), float(rtol), float(atol)))
 
 
