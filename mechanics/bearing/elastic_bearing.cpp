@@ -6,6 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#ifdef _OPENMP
+#define ELASTIC_OMP(text) _Pragma(text)
+#else
+#define ELASTIC_OMP(text)
+#endif
+
 namespace bearingsim::mechanics {
 namespace {
 
@@ -164,6 +170,14 @@ ElasticBearing::ElasticBearing(const ElasticBearingConfig& config,
   build_race(inner_race, Ri, true);
 
   for (int race : {0, 1}) lists_[race].assign(Z, NeighbourList{});
+  for (int race : {0, 1}) {
+    race_fx_[race].assign(std::size_t(Z), 0.0);
+    race_fy_[race].assign(std::size_t(Z), 0.0);
+    race_torque_[race].assign(std::size_t(Z), 0.0);
+  }
+  bore_fx_.assign(bore_.size(), 0.0);
+  bore_fy_.assign(bore_.size(), 0.0);
+  bore_tq_.assign(bore_.size(), 0.0);
   select_kernels<ElasticBearing>();
   critical_dt_ = estimate_critical_time_step();
   update_neighbours();
@@ -200,19 +214,58 @@ void ElasticBearing::build_race(int race, double race_radius, bool particles_ins
   }
   r.built_x = r.ref_x;
   r.built_y = r.ref_y;
+  r.by_index = r.particle;
+  std::sort(r.by_index.begin(), r.by_index.end());
+  for (const int i : r.by_index) {  // as built: the race frames coincide with the world
+    r.by_index_built_x.push_back(bb.x()[i]);
+    r.by_index_built_y.push_back(bb.y()[i]);
+  }
+  r.contact_anchor = r.by_index.empty() ? 0 : r.by_index[r.by_index.size() / 2];
   const double reach = elements_.ball_radius + r.max_radius + 2.0 * skin_;
   r.window = std::asin(std::min(1.0, reach / elements_.pitch_radius)) + 1e-3;
+}
+
+double ElasticBearing::layer_movement(int race, std::ptrdiff_t begin, std::ptrdiff_t end) const {
+  const Race& r = races_[race];
+  const auto first = std::lower_bound(r.by_index.begin(), r.by_index.end(), begin);
+  const auto last = std::lower_bound(first, r.by_index.end(), end);
+  const std::ptrdiff_t k0 = first - r.by_index.begin(), k1 = last - r.by_index.begin();
+  const double* __restrict px = solid_->x().data();
+  const double* __restrict py = solid_->y().data();
+  const int* __restrict layer = r.by_index.data();
+  const double* __restrict bx = r.by_index_built_x.data();
+  const double* __restrict by = r.by_index_built_y.data();
+  // The same arithmetic as the frame change of update_neighbours, the frame's choice
+  // taken out of the loop so that it vectorises (a maximum does not depend on the order).
+  double moved2 = 0.0;
+  if (race == inner_race) {
+    const double c = std::cos(elements_.shaft_angle), s = std::sin(elements_.shaft_angle);
+    const double sx = elements_.shaft_x, sy = elements_.shaft_y;
+    ELASTIC_OMP("omp simd reduction(max : moved2)")
+    for (std::ptrdiff_t k = k0; k < k1; ++k) {
+      const double dx = px[layer[k]] - sx, dy = py[layer[k]] - sy;
+      const double ex = (c * dx + s * dy) - bx[k], ey = (-s * dx + c * dy) - by[k];
+      moved2 = std::max(moved2, ex * ex + ey * ey);
+    }
+  } else {
+    ELASTIC_OMP("omp simd reduction(max : moved2)")
+    for (std::ptrdiff_t k = k0; k < k1; ++k) {
+      const double ex = px[layer[k]] - bx[k], ey = py[layer[k]] - by[k];
+      moved2 = std::max(moved2, ex * ex + ey * ey);
+    }
+  }
+  return moved2;
 }
 
 void ElasticBearing::update_neighbours() {
   const double ball_limit2 = 0.25 * skin_ * skin_;
   const double layer_limit2 = 0.0625 * skin_ * skin_;  // (skin/4)²
+  const double c = std::cos(elements_.shaft_angle), s = std::sin(elements_.shaft_angle);
   for (int race : {0, 1}) {
     Race& r = races_[race];
     const BondedBody& bb = *solid_;
     const double* px = bb.x().data();
     const double* py = bb.y().data();
-    const double c = std::cos(elements_.shaft_angle), s = std::sin(elements_.shaft_angle);
     const bool inner = race == inner_race;
     // A layer particle in the race's frame (what to_race_frame does, with the shaft's angle
     // taken once for the whole layer rather than per particle).
@@ -225,17 +278,20 @@ void ElasticBearing::update_neighbours() {
         ly = -s * dx + c * dy;
       }
     };
+    // The layer's largest movement since the race's last rebuild: found by the threads
+    // in the drift's pass, each on its own particles (after_drift), or here.
     double moved2 = 0.0;
-    const std::size_t n = r.particle.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      double lx, ly;
-      in_race_frame(r.particle[k], lx, ly);
-      const double ex = lx - r.built_x[k], ey = ly - r.built_y[k];
-      moved2 = std::max(moved2, ex * ex + ey * ey);
-    }
+    if (movement_fresh_)
+      for (const LayerMovement& m : movement_) moved2 = std::max(moved2, m.moved2[race]);
+    else
+      moved2 = layer_movement(race, 0, std::ptrdiff_t(bb.size()));
     const bool race_moved = moved2 > layer_limit2;
-    if (race_moved)
-      for (std::size_t k = 0; k < n; ++k) in_race_frame(r.particle[k], r.built_x[k], r.built_y[k]);
+    if (race_moved) {
+      for (std::size_t k = 0; k < r.particle.size(); ++k)
+        in_race_frame(r.particle[k], r.built_x[k], r.built_y[k]);
+      for (std::size_t k = 0; k < r.by_index.size(); ++k)
+        in_race_frame(r.by_index[k], r.by_index_built_x[k], r.by_index_built_y[k]);
+    }
     for (int b = 0; b < geometry_.balls; ++b) {
       double lx, ly;
       elements_.to_race_frame(race, elements_.ball_x[b], elements_.ball_y[b], lx, ly);
@@ -248,6 +304,7 @@ void ElasticBearing::update_neighbours() {
       }
     }
   }
+  movement_fresh_ = false;
 }
 
 void ElasticBearing::kick(double h) {
@@ -263,9 +320,12 @@ void ElasticBearing::kick(double h) {
   }
 }
 
-void ElasticBearing::place_shaft_particles() {
+void ElasticBearing::place_shaft_particles(std::ptrdiff_t begin, std::ptrdiff_t end) {
   const double c = std::cos(elements_.shaft_angle), s = std::sin(elements_.shaft_angle);
-  for (std::size_t k = 0; k < bore_.size(); ++k) {
+  // bore_ is in particle order (the inner ring's packing order).
+  const auto first = std::lower_bound(bore_.begin(), bore_.end(), begin);
+  for (std::size_t k = std::size_t(first - bore_.begin()); k < bore_.size() && bore_[k] < end;
+       ++k) {
     const double rx = c * bore_ref_x_[k] - s * bore_ref_y_[k];
     const double ry = s * bore_ref_x_[k] + c * bore_ref_y_[k];
     solid_->set_driven_state(std::size_t(bore_[k]), elements_.shaft_x + rx, elements_.shaft_y + ry,
@@ -275,11 +335,141 @@ void ElasticBearing::place_shaft_particles() {
   }
 }
 
+void ElasticBearing::after_drift(void* self, std::ptrdiff_t begin, std::ptrdiff_t end, int thread,
+                                 int /*threads*/) {
+  ElasticBearing& bearing = *static_cast<ElasticBearing*>(self);
+  bearing.place_shaft_particles(begin, end);
+  LayerMovement& m = bearing.movement_[std::size_t(thread)];
+  for (int race : {0, 1}) m.moved2[race] = bearing.layer_movement(race, begin, end);
+}
+
 void ElasticBearing::drift(double dt) {
   elements_.drift(dt, config_.drive);
-  solid_->kick_and_drift(pending_kick_, dt);
+  // The particles' kick and drift, then, on each thread's own particles, the shaft's
+  // particles placed and the layers' movement found (for update_neighbours).
+  movement_.assign(std::size_t(std::max(1, solid_->thread_count())), LayerMovement{});
+  solid_->kick_and_drift(pending_kick_, dt, {&ElasticBearing::after_drift, this});
   pending_kick_ = 0.0;
-  place_shaft_particles();
+  movement_fresh_ = true;
+}
+
+template <class Law, bool kFriction, bool kDamping, bool kRecord>
+void ElasticBearing::race_contacts(const Law& law, int race, double* ball_fx, double* ball_fy,
+                                   double* ball_torque) {
+  const int Z = geometry_.balls;
+  const double dt = dt_;
+  const double mu = config_.contact.friction;
+  const bool stress = elastic_.stress;
+  const RollingElements& e = elements_;
+  const double rb = e.ball_radius;
+  const Race& r = races_[race];
+  BondedBody& bb = *solid_;
+  const double* px = bb.x().data();
+  const double* py = bb.y().data();
+  const double* pvx = bb.vx().data();
+  const double* pvy = bb.vy().data();
+  const double* pw = bb.omega().data();
+  const bool inner = race == inner_race;
+  for (int b = 0; b < Z; ++b) {
+    NeighbourList& list = lists_[race][b];
+    const double xb = e.ball_x[b], yb = e.ball_y[b];
+    const double vxb = e.ball_vx[b], vyb = e.ball_vy[b], wb = e.ball_w[b];
+    double fx = 0.0, fy = 0.0, torque = 0.0, radial_load = 0.0;
+    int count = 0;
+    // kFlat: the ball has a spall; its contacts take the flattened ball's geometry
+    // (ball_flat.hpp), with the contact point's lever (rx, ry) from the ball's centre.
+    auto contacts = [&]<bool kFlat>() {
+      const std::size_t n = list.slot.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        const int s = list.slot[k];
+        const int i = r.particle[s];
+        const double a = r.radius[s];
+        FlatContact c;  // n: from the particle to the ball
+        if constexpr (kFlat)
+          c = flat_ball_contact(e.ball_flat[b], e.ball_angle[b], xb, yb, rb, px[i], py[i], a);
+        else
+          c = round_ball_contact(xb, yb, rb, px[i], py[i], a);
+        if (c.open) {
+          list.tangential[k] = 0.0;
+          continue;
+        }
+        const double nx = c.nx, ny = c.ny, delta = c.delta, rx = c.rx, ry = c.ry;
+        const double ball_arm = rb - 0.5 * delta, particle_arm = a - 0.5 * delta;
+        // Contact point velocities: ball's minus particle's.
+        double vx, vy;
+        if constexpr (kFlat) {
+          vx = vxb - wb * ry - (pvx[i] - pw[i] * ny * particle_arm);
+          vy = vyb + wb * rx - (pvy[i] + pw[i] * nx * particle_arm);
+        } else {
+          vx = vxb + wb * ny * ball_arm - (pvx[i] - pw[i] * ny * particle_arm);
+          vy = vyb - wb * nx * ball_arm - (pvy[i] + pw[i] * nx * particle_arm);
+        }
+        const double vn = vx * nx + vy * ny;
+        const double vt = -vx * ny + vy * nx;
+        const ContactForce f = contact_force<Law, kFriction, kDamping>(
+            law, r.with_ball[s], mu, delta, vn, vt, dt, list.tangential[k]);
+        const double Fx = f.normal * nx - f.tangential * ny;
+        const double Fy = f.normal * ny + f.tangential * nx;
+        fx += Fx;
+        fy += Fy;
+        if constexpr (kFlat)
+          torque += rx * Fy - ry * Fx;
+        else
+          torque -= ball_arm * f.tangential;
+        bb.add_force(std::size_t(i), -Fx, -Fy, -particle_arm * f.tangential);
+        if constexpr (kRecord) {
+          const double cx = px[i] + nx * particle_arm, cy = py[i] + ny * particle_arm;
+          radial_load += radial_load_share(race, f.normal, nx, ny, xb, yb);
+          if (f.normal > 0.0) {
+            ++count;
+            micro_contacts_.push_back(
+                {b, race, inner ? i - int(inner_first_) : i, f.normal, cx, cy});
+          }
+          if (stress)
+            particle_loads_.push_back({i, -Fx, -Fy, nx * particle_arm, ny * particle_arm});
+        }
+      }
+    };
+    if (e.ball_flat[b].present)
+      contacts.template operator()<true>();
+    else
+      contacts.template operator()<false>();
+    ball_fx[b] = fx;
+    ball_fy[b] = fy;
+    ball_torque[b] = torque;
+    if constexpr (kRecord) record_race_load(race, b, radial_load, count);
+  }
+}
+
+namespace {
+template <class Law>
+struct ContactsContext {
+  ElasticBearing* bearing;
+  const Law* law;
+};
+}  // namespace
+
+template <class Law, bool kFriction, bool kDamping>
+void ElasticBearing::contacts_task(void* context, std::ptrdiff_t begin, std::ptrdiff_t end,
+                                   int /*thread*/, int /*threads*/) {
+  const auto& c = *static_cast<const ContactsContext<Law>*>(context);
+  ElasticBearing& self = *c.bearing;
+  BondedBody& bb = *self.solid_;
+  // The shaft's particles of this share: their resultants, summed now into the shaft's
+  // arrays (the shaft adds them up in bore order after the region).
+  const auto first = std::lower_bound(self.bore_.begin(), self.bore_.end(), begin);
+  const auto last = std::lower_bound(first, self.bore_.end(), end);
+  bb.settle(std::span<const int>(first, last));
+  for (auto k = std::size_t(first - self.bore_.begin()); k < std::size_t(last - self.bore_.begin());
+       ++k)
+    bb.resultant(std::size_t(self.bore_[k]), self.bore_fx_[k], self.bore_fy_[k], self.bore_tq_[k]);
+  for (int race : {0, 1}) {
+    const int anchor = self.races_[race].contact_anchor;
+    if (begin <= anchor && anchor < end)
+      self.race_contacts<Law, kFriction, kDamping, false>(*c.law, race, self.race_fx_[race].data(),
+                                                          self.race_fy_[race].data(),
+                                                          self.race_torque_[race].data());
+  }
 }
 
 template <class Law, bool kFriction, bool kDamping, bool kRecord>
@@ -287,7 +477,6 @@ void ElasticBearing::forces(const Law& law) {
   const int Z = geometry_.balls;
   const double dt = dt_;
   const double mu = config_.contact.friction;
-  const bool stress = elastic_.stress;
   // Bonds first: the contacts add to the resultants they leave.
   // A recording evaluation is followed by output reading velocities: the next half kick
   // is applied at once, and a half kick still owed (an evaluation outside the step, as at
@@ -301,97 +490,32 @@ void ElasticBearing::forces(const Law& law) {
   }
   // Outside a recording the resultants are deferred: each particle's is summed when a
   // contact or the shaft first needs it, the rest in the next drift's pass (the same sums).
-  if constexpr (kRecord)
+  // The contacts and the shaft's particles are then done in the bond pass's parallel
+  // region, each race and particle by the thread that moves it (contacts_task); a
+  // recording does them here, in order, with its lists.
+  if constexpr (kRecord) {
     solid_->compute_forces();
-  else
-    solid_->compute_bond_loads();
+  } else {
+    ContactsContext<Law> context{this, &law};
+    solid_->compute_bond_loads(
+        {&ElasticBearing::contacts_task<Law, kFriction, kDamping>, &context});
+  }
   RollingElements& e = elements_;
   e.begin_forces(config_);
   if constexpr (kRecord) {
     ++recordings_;
     begin_recording();
     particle_loads_.clear();
+    for (int race = 0; race < 2; ++race)
+      race_contacts<Law, kFriction, kDamping, true>(
+          law, race, race_fx_[race].data(), race_fy_[race].data(), race_torque_[race].data());
   }
-  const double rb = e.ball_radius;
-  for (int race = 0; race < 2; ++race) {
-    const Race& r = races_[race];
-    BondedBody& bb = *solid_;
-    const double* px = bb.x().data();
-    const double* py = bb.y().data();
-    const double* pvx = bb.vx().data();
-    const double* pvy = bb.vy().data();
-    const double* pw = bb.omega().data();
-    const bool inner = race == inner_race;
+  for (int race = 0; race < 2; ++race)
     for (int b = 0; b < Z; ++b) {
-      NeighbourList& list = lists_[race][b];
-      const double xb = e.ball_x[b], yb = e.ball_y[b];
-      const double vxb = e.ball_vx[b], vyb = e.ball_vy[b], wb = e.ball_w[b];
-      double fx = 0.0, fy = 0.0, torque = 0.0, radial_load = 0.0;
-      int count = 0;
-      // kFlat: the ball has a spall; its contacts take the flattened ball's geometry
-      // (ball_flat.hpp), with the contact point's lever (rx, ry) from the ball's centre.
-      auto contacts = [&]<bool kFlat>() {
-        const std::size_t n = list.slot.size();
-        for (std::size_t k = 0; k < n; ++k) {
-          const int s = list.slot[k];
-          const int i = r.particle[s];
-          const double a = r.radius[s];
-          FlatContact c;  // n: from the particle to the ball
-          if constexpr (kFlat)
-            c = flat_ball_contact(e.ball_flat[b], e.ball_angle[b], xb, yb, rb, px[i], py[i], a);
-          else
-            c = round_ball_contact(xb, yb, rb, px[i], py[i], a);
-          if (c.open) {
-            list.tangential[k] = 0.0;
-            continue;
-          }
-          const double nx = c.nx, ny = c.ny, delta = c.delta, rx = c.rx, ry = c.ry;
-          const double ball_arm = rb - 0.5 * delta, particle_arm = a - 0.5 * delta;
-          // Contact point velocities: ball's minus particle's.
-          double vx, vy;
-          if constexpr (kFlat) {
-            vx = vxb - wb * ry - (pvx[i] - pw[i] * ny * particle_arm);
-            vy = vyb + wb * rx - (pvy[i] + pw[i] * nx * particle_arm);
-          } else {
-            vx = vxb + wb * ny * ball_arm - (pvx[i] - pw[i] * ny * particle_arm);
-            vy = vyb - wb * nx * ball_arm - (pvy[i] + pw[i] * nx * particle_arm);
-          }
-          const double vn = vx * nx + vy * ny;
-          const double vt = -vx * ny + vy * nx;
-          const ContactForce f = contact_force<Law, kFriction, kDamping>(
-              law, r.with_ball[s], mu, delta, vn, vt, dt, list.tangential[k]);
-          const double Fx = f.normal * nx - f.tangential * ny;
-          const double Fy = f.normal * ny + f.tangential * nx;
-          fx += Fx;
-          fy += Fy;
-          if constexpr (kFlat)
-            torque += rx * Fy - ry * Fx;
-          else
-            torque -= ball_arm * f.tangential;
-          bb.add_force(std::size_t(i), -Fx, -Fy, -particle_arm * f.tangential);
-          if constexpr (kRecord) {
-            const double cx = px[i] + nx * particle_arm, cy = py[i] + ny * particle_arm;
-            radial_load += radial_load_share(race, f.normal, nx, ny, xb, yb);
-            if (f.normal > 0.0) {
-              ++count;
-              micro_contacts_.push_back(
-                  {b, race, inner ? i - int(inner_first_) : i, f.normal, cx, cy});
-            }
-            if (stress)
-              particle_loads_.push_back({i, -Fx, -Fy, nx * particle_arm, ny * particle_arm});
-          }
-        }
-      };
-      if (e.ball_flat[b].present)
-        contacts.template operator()<true>();
-      else
-        contacts.template operator()<false>();
-      e.ball_fx[b] += fx;
-      e.ball_fy[b] += fy;
-      e.ball_torque[b] += torque;
-      if constexpr (kRecord) record_race_load(race, b, radial_load, count);
+      e.ball_fx[b] += race_fx_[race][b];
+      e.ball_fy[b] += race_fy_[race][b];
+      e.ball_torque[b] += race_torque_[race][b];
     }
-  }
 
   e.ball_cage_forces<Law, kFriction, kDamping>(law, mu, dt, config_.effects.cage);
 
@@ -399,14 +523,17 @@ void ElasticBearing::forces(const Law& law) {
   e.load_shaft(config_, shaft_disk_mass_);
   double torque = 0.0;
   for (std::size_t k = 0; k < bore_.size(); ++k) {
-    const int i = bore_[k];
-    double fxi, fyi, tqi;
-    solid_->resultant(std::size_t(i), fxi, fyi, tqi);
-    e.shaft_fx += fxi;
-    e.shaft_fy += fyi;
     if constexpr (kRecord) {
+      const int i = bore_[k];
+      double fxi, fyi, tqi;
+      solid_->resultant(std::size_t(i), fxi, fyi, tqi);
+      e.shaft_fx += fxi;
+      e.shaft_fy += fyi;
       const double rx = solid_->x()[i] - e.shaft_x, ry = solid_->y()[i] - e.shaft_y;
       torque += rx * fyi - ry * fxi + tqi;
+    } else {
+      e.shaft_fx += bore_fx_[k];
+      e.shaft_fy += bore_fy_[k];
     }
   }
   // The torque the ring puts on the shaft (what the drive must overcome, with a sign).

@@ -50,6 +50,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <memory>
 #include <span>
 #include <string>
@@ -163,10 +164,42 @@ class ElasticBearing final : public RollingBearing, public ParticleFields {
     std::vector<PairConstants> with_ball;
     double window = 0.0;
     double max_radius = 0.0;
+    // The layer again in particle order, with the built positions in that order: each
+    // thread checks the movement of the layer particles it drifted itself.
+    std::vector<int> by_index;
+    std::vector<double> by_index_built_x, by_index_built_y;
+    // The race's contacts run on the thread whose share holds this layer particle (the
+    // middle one in particle order): with 2 threads, the outer race on the first, the
+    // inner race on the second, each on particles in its own cache.
+    int contact_anchor = 0;
+  };
+  // Per thread, each race's largest squared layer movement since its last rebuild, found
+  // in the drift's pass (one cache line per thread: no false sharing).
+  struct alignas(64) LayerMovement {
+    double moved2[2] = {0.0, 0.0};
   };
 
   void build_race(int race, double race_radius, bool particles_inside_race);
-  void place_shaft_particles();
+  void place_shaft_particles() { place_shaft_particles(0, std::ptrdiff_t(solid_->size())); }
+  // Those of the bore particles in [begin, end) of solid().
+  void place_shaft_particles(std::ptrdiff_t begin, std::ptrdiff_t end);
+  // The largest squared movement of the race's layer particles in [begin, end) of solid()
+  // from their places at the race's last rebuild, in the race's frame.
+  double layer_movement(int race, std::ptrdiff_t begin, std::ptrdiff_t end) const;
+  // In the drift's parallel pass, each thread on its share: the shaft's particles placed,
+  // the layers' movement checked.
+  static void after_drift(void* self, std::ptrdiff_t begin, std::ptrdiff_t end, int thread,
+                          int threads);
+  // One race's ball contacts (all balls): loads into the particles' resultants and each
+  // ball's sums into fx, fy, torque [Z]; with kRecord also the recording's lists.
+  template <class Law, bool kFriction, bool kDamping, bool kRecord>
+  void race_contacts(const Law& law, int race, double* fx, double* fy, double* torque);
+  // In the force evaluation's parallel region once the bond loads are done, each thread on
+  // its share: the resultants of the shaft's particles it holds, and the contacts of the
+  // races it owns.
+  template <class Law, bool kFriction, bool kDamping>
+  static void contacts_task(void* context, std::ptrdiff_t begin, std::ptrdiff_t end, int thread,
+                            int threads);
   double estimate_critical_time_step() const;
 
   template <class Law, bool kFriction, bool kDamping, bool kRecord>
@@ -184,7 +217,11 @@ class ElasticBearing final : public RollingBearing, public ParticleFields {
   bool kick_now_ = false;      // after a recording evaluation: kick at once
   double outer_fraction_ = 0.865, inner_fraction_ = 0.865;
   std::vector<int> clamped_, bore_;
-  std::vector<double> bore_ref_x_, bore_ref_y_;  // in the shaft frame
+  std::vector<double> bore_ref_x_, bore_ref_y_;      // in the shaft frame
+  std::vector<double> bore_fx_, bore_fy_, bore_tq_;  // their resultants, per evaluation
+  std::array<std::vector<double>, 2> race_fx_, race_fy_, race_torque_;  // per race and ball
+  std::vector<LayerMovement> movement_;  // per thread, from the last drift
+  bool movement_fresh_ = false;          // movement_ is of the current positions
   std::array<Race, 2> races_;
   std::array<std::vector<NeighbourList>, 2> lists_;
   long long list_rebuilds_ = 0;

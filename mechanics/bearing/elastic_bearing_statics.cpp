@@ -37,6 +37,7 @@ void ElasticBearing::set_static_configuration(const StaticPose& pose) {
   }
   place_shaft_particles();  // the bore particles follow the shaft (with its zero speed)
   pending_kick_ = 0.0;
+  movement_fresh_ = false;  // the particles moved since the last drift's check
   update_neighbours();
   for (auto& race_lists : lists_)
     for (NeighbourList& list : race_lists)

@@ -349,9 +349,7 @@ void thread_share(std::ptrdiff_t n, std::ptrdiff_t& begin, std::ptrdiff_t& end) 
 #else
   const std::ptrdiff_t nt = 1, t = 0;
 #endif
-  const std::ptrdiff_t q = n / nt, r = n % nt;
-  begin = t * q + std::min(t, r);
-  end = begin + q + (t < r ? 1 : 0);
+  BondedBody::share_of(n, int(t), int(nt), begin, end);
 }
 
 // The particle passes work in chunks of this many particles: the chunk's resultants are
@@ -473,7 +471,8 @@ inline void move_particles(std::ptrdiff_t begin, std::ptrdiff_t end, const Parti
 
 }  // namespace
 
-// Called inside a parallel region; ends with the barrier the gather needs.
+// Called inside a parallel region, on this thread's share of the bonds. No barrier: the
+// caller puts one before anything that reads the loads.
 template <bool kBondDamping>
 void BondedBody::bond_pass() {
   const BondPassData d{bond_i_.data(),     bond_j_.data(),   bond_len_.data(), bond_ka_.data(),
@@ -487,7 +486,6 @@ void BondedBody::bond_pass() {
     bond_kernel_damped(begin, end, d);
   else
     bond_kernel_undamped(begin, end, d);
-  BONDED_OMP("omp barrier")
 }
 
 void BondedBody::fresh_stamps() {
@@ -567,6 +565,29 @@ void BondedBody::gather_range(std::ptrdiff_t begin, std::ptrdiff_t end) const {
   gather_kernel(begin, end, g);
 }
 
+void BondedBody::settle(std::span<const int> particles) {
+  if (!resultants_pending_) return;
+  const GatherData g{jend_start_.data(), jend_bond_.data(), iend_start_.data(), bond_fx_.data(),
+                     bond_fy_.data(),    bond_ti_.data(),   bond_tj_.data(),    ext_fx_.data(),
+                     ext_fy_.data(),     ext_tq_.data(),    summed_at_.data(),  evaluation_,
+                     fx_.data(),         fy_.data(),        tq_.data()};
+  for (const int i : particles) {
+    gather_kernel(i, i + 1, g);
+    summed_at_[i] = evaluation_;
+  }
+}
+
+void BondedBody::run_share_task(const ParticleShareTask& task) {
+#ifdef _OPENMP
+  const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+  const int t = 0, nt = 1;
+#endif
+  std::ptrdiff_t begin = 0, end = 0;
+  thread_share(static_cast<std::ptrdiff_t>(size()), begin, end);
+  task.run(task.context, begin, end, t, nt);
+}
+
 void BondedBody::gather_one(std::size_t i) const {
   if (summed_at_[i] == evaluation_) return;
   gather_range(std::ptrdiff_t(i), std::ptrdiff_t(i) + 1);
@@ -601,7 +622,6 @@ void BondedBody::kick_drift(double h, double dt) {
     move_particles<kGlobalDamping>(c, e, d, ParticleMove::kick_drift, 0.0, h, dt,
                                    settings_.global_damping);
   }
-  BONDED_OMP("omp barrier")
 }
 
 template <bool kGlobalDamping>
@@ -622,7 +642,6 @@ void BondedBody::gather_kick(double h2, double h1, double dt) {
       move_particles<kGlobalDamping>(c, e, d, ParticleMove::kick, 0.0, h2, 0.0,
                                      settings_.global_damping);
   }
-  BONDED_OMP("omp barrier")
 }
 
 template <bool kGlobalDamping>
@@ -634,7 +653,6 @@ void BondedBody::kick_only(double h) {
   thread_share(static_cast<std::ptrdiff_t>(size()), begin, end);
   move_particles<kGlobalDamping>(begin, end, d, ParticleMove::kick, 0.0, h, 0.0,
                                  settings_.global_damping);
-  BONDED_OMP("omp barrier")
 }
 
 void BondedBody::kick(double h) {
@@ -646,10 +664,12 @@ void BondedBody::kick(double h) {
   (void)nt;
 }
 
-void BondedBody::kick_and_drift(double h, double dt) {
+void BondedBody::kick_and_drift(double h, double dt, ParticleShareTask then) {
   const int nt = threads();
   BONDED_OMP("omp parallel num_threads(nt)") {
     (this->*kick_drift_)(h, dt);
+    // The task sees this thread's own particles, drifted: no barrier before it.
+    if (then.run) run_share_task(then);
   }
   (void)nt;
   resultants_pending_ = false;
@@ -695,6 +715,7 @@ void BondedBody::compute_forces() {
   const int nt = threads();
   BONDED_OMP("omp parallel num_threads(nt)") {
     (this->*bond_pass_)();
+    BONDED_OMP("omp barrier")
     (this->*gather_kick_)(0.0, 0.0, 0.0);
   }
   (void)nt;
@@ -702,11 +723,15 @@ void BondedBody::compute_forces() {
   forces_stale_ = false;
 }
 
-void BondedBody::compute_bond_loads() {
+void BondedBody::compute_bond_loads(ParticleShareTask then) {
   begin_evaluation();
   const int nt = threads();
   BONDED_OMP("omp parallel num_threads(nt)") {
     (this->*bond_pass_)();
+    if (then.run) {
+      BONDED_OMP("omp barrier")  // the task may sum any particle's resultant
+      run_share_task(then);
+    }
   }
   (void)nt;
   forces_stale_ = false;
@@ -728,7 +753,9 @@ void BondedBody::run(long long steps) {
   BONDED_OMP("omp parallel num_threads(nt)") {
     (this->*kick_drift_)(h, dt);
     for (long long s = 0; s < steps; ++s) {
+      BONDED_OMP("omp barrier")  // positions drifted
       (this->*bond_pass_)();
+      BONDED_OMP("omp barrier")  // bond loads done
       const bool last = s + 1 == steps;
       (this->*gather_kick_)(h, h, last ? 0.0 : dt);
     }

@@ -35,6 +35,7 @@
 // later change (defects, decohesion).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -75,6 +76,16 @@ struct BondedBodySettings {
   double global_damping = 0.0;
   int threads = 0;            // OpenMP threads for the force loop; 0 = the OpenMP default
   std::vector<BondCut> cuts;  // cracks: no bond across them
+};
+
+// Work of a model that steps this body by phases, run by every thread inside a pass's
+// parallel region on the thread's share [begin, end) of the particles (the share it moved
+// in that pass: its data are in that core's cache) — thread t of `threads`. One call per
+// thread and pass: a plain function and its context.
+struct ParticleShareTask {
+  void (*run)(void* context, std::ptrdiff_t begin, std::ptrdiff_t end, int thread,
+              int threads) = nullptr;
+  void* context = nullptr;
 };
 
 struct BondedEnergy {
@@ -157,7 +168,9 @@ class BondedBody {
   void run(long long steps);
   void compute_forces();  // bond loads and resultants at the current state
   // Bond loads at the current state; the resultants deferred (see the header comment).
-  void compute_bond_loads();
+  // `then` runs in the same parallel region once every bond load is done (it may sum and
+  // add to resultants: add_force, resultant, settle, each thread on particles of its own).
+  void compute_bond_loads(ParticleShareTask then = {});
 
   // --- stepping by phases, for a model that adds its own loads (the elastic bearing) ----
   // The same velocity Verlet, split so that contact forces can be added between
@@ -168,13 +181,26 @@ class BondedBody {
   // deferred resultants in its own pass.
   void kick(double h);
   void drift(double dt);
-  void kick_and_drift(double h, double dt);  // kick(h) then drift(dt), in one pass
+  // kick(h) then drift(dt), in one pass; `then` runs on each thread's share once that
+  // thread has moved it (it may read and set those particles' state).
+  void kick_and_drift(double h, double dt, ParticleShareTask then = {});
   // Adds to the resultant of the last force computation (a contact's load on particle i).
   void add_force(std::size_t i, double fx, double fy, double torque) {
     if (resultants_pending_) gather_one(i);
     fx_[i] += fx;
     fy_[i] += fy;
     tq_[i] += torque;
+  }
+  // Sums the deferred resultants of these particles now (those not summed yet).
+  void settle(std::span<const int> particles);
+  // The number of threads the passes run on (1 below a thousand particles).
+  int thread_count() const { return threads(); }
+  // The share [begin, end) of the particles thread t of nt moves in every pass.
+  static void share_of(std::ptrdiff_t n, int t, int nt, std::ptrdiff_t& begin,
+                       std::ptrdiff_t& end) {
+    const std::ptrdiff_t q = n / nt, r = n % nt;
+    begin = t * q + std::min<std::ptrdiff_t>(t, r);
+    end = begin + q + (t < r ? 1 : 0);
   }
   // A prescribed pose and velocity (a particle carried by a rigid body): (c, s) =
   // (cos θ, sin θ), given so that a caller moving many particles by one angle computes
@@ -227,9 +253,10 @@ class BondedBody {
   // The deferred resultants of particles [begin, end) that are not summed yet.
   void gather_range(std::ptrdiff_t begin, std::ptrdiff_t end) const;
   void gather_one(std::size_t i) const;
-  void settle_resultants() const;  // every deferred resultant, now (parallel)
-  void begin_evaluation();         // a new set of bond loads: every resultant is deferred
-  void fresh_stamps();             // no particle counts as summed
+  void settle_resultants() const;                      // every deferred resultant, now (parallel)
+  void run_share_task(const ParticleShareTask& task);  // inside a region: this thread's share
+  void begin_evaluation();  // a new set of bond loads: every resultant is deferred
+  void fresh_stamps();      // no particle counts as summed
   void select_kernels();
   int threads() const;
 

@@ -201,10 +201,13 @@ TEST(ElasticBearing, StepsAreBitIdenticalForAnyThreadCount) {
     xy.insert(xy.end(), bearing.ball_x().begin(), bearing.ball_x().end());
     return xy;
   };
-  const auto one = run(1), again = run(1), two = run(2);
+  // Three threads: the races' contacts and the shaft's particles then fall to other
+  // threads than with two (each is done by the thread that moves its particles).
+  const auto one = run(1), again = run(1), two = run(2), three = run(3);
   ASSERT_EQ(one.size(), two.size());
   EXPECT_TRUE(one == again) << "one thread, run twice";
   EXPECT_TRUE(one == two) << "one thread against two";
+  EXPECT_TRUE(one == three) << "one thread against three";
 }
 
 // Love–Weber on a bonded block in uniaxial tension: the grips pull with a known force F,
