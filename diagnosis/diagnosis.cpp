@@ -303,6 +303,10 @@ ImpactTiming impact_timing(std::span<const double> times_s, double expected_hz, 
   t.frequency_hz = expected_hz;
   if (times_s.empty() || !(expected_hz > 0.0)) return t;
   const double span = times_s.back() - times_s.front();
+  // Impacts within one period of the line cannot be timed at it: the window
+  // f0 ± 1/span would reach 0 Hz, where every resultant is 1 (docs/model.md §11.3).
+  if (!(span * expected_hz > 1.0)) return t;
+  t.timed = true;
   const double half = std::max(tolerance * expected_hz, span > 0.0 ? 1.0 / span : 0.0);
   const double low = expected_hz - half, high = expected_hz + half;
   const double step = span > 0.0 ? 1.0 / (20.0 * span) : high - low;

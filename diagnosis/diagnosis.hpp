@@ -54,6 +54,9 @@ struct Peak {
 struct ImpactTiming {
   int impacts = 0;
   double resultant = 0.0, frequency_hz = 0.0, p_value = 1.0;
+  // False when the impacts span no more than one period of the line: near 0 Hz every set of
+  // times is in phase, so no frequency is measured (resultant 0, p 1).
+  bool timed = false;
 };
 
 struct LineResult {
@@ -147,7 +150,8 @@ std::vector<double> moving_average(std::span<const double> samples, std::size_t 
 
 // The impacts' timing against one line: the largest resultant over f in
 // f0 ± max(tolerance·f0, 1/span) in steps of a twentieth of 1/span, and its
-// Rayleigh probability (Zar's approximation).
+// Rayleigh probability (Zar's approximation). Not timed when span·f0 ≤ 1 (the scan would
+// reach 0 Hz, where any times are in phase; docs/model.md §11.3).
 ImpactTiming impact_timing(std::span<const double> times_s, double expected_hz, double tolerance);
 
 // The diagnosis against a baseline (the same bearing, load and speed without the fault;

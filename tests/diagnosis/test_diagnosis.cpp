@@ -297,6 +297,26 @@ TEST(ImpactTiming, ExcursionsAreTimedAtTheirExtremeAndOpenSamplesAreBeyond) {
   EXPECT_DOUBLE_EQ(down[0], 0.090);
 }
 
+TEST(ImpactTiming, ImpactsWithinOnePeriodOfTheLineAreNotTimed) {
+  // Two impacts 12.5 ms apart against FTF (31.5 Hz, a 31.7 ms period): the window
+  // f0 ± 1/span would reach −48.5 Hz, and near 0 Hz any times are in phase (r → 1).
+  const std::vector<double> two{0.010, 0.0225};
+  const ImpactTiming few = impact_timing(two, 31.5, 0.02);
+  EXPECT_FALSE(few.timed);
+  EXPECT_EQ(few.impacts, 2);
+  EXPECT_EQ(few.resultant, 0.0);
+  EXPECT_EQ(few.p_value, 1.0);
+  // One impact spans nothing.
+  EXPECT_FALSE(impact_timing(std::vector<double>{0.01}, 432.6, 0.02).timed);
+  // The same two impacts against BPFI (span·f = 5.4) are timed, at a positive frequency
+  // within f0 ± 1/span = 432.6 ± 80 Hz, where f·12.5 ms is whole (400 or 480 Hz) r = 1.
+  const ImpactTiming bpfi = impact_timing(two, 432.6, 0.02);
+  EXPECT_TRUE(bpfi.timed);
+  EXPECT_GT(bpfi.frequency_hz, 432.6 - 80.0 - 1e-9);
+  EXPECT_LT(bpfi.frequency_hz, 432.6 + 80.0 + 1e-9);
+  EXPECT_GT(bpfi.resultant, 0.99);  // the scan steps 1/(20·span) = 4 Hz: r ≥ cos(π·2 Hz·span)
+}
+
 TEST(ImpactTiming, PeriodicImpactsWithMissingBeatsLockAndRandomOnesHoldTheirProbability) {
   // Impacts on every third beat of 432.6 Hz (a spall through the load zone now and then):
   // all in phase, r = 1; Zar's p for N = 10 and R = N: exp(√(1 + 4N) − (1 + 2N)).
