@@ -119,7 +119,12 @@ void write_particles_xdmf(const std::filesystem::path& path, const std::string& 
       for (const XdmfScalar& f : p.fields) {
         os << "          <Attribute Name=\"" << f.name
            << "\" AttributeType=\"Scalar\" Center=\"Node\">\n";
-        slab(os, h5_name, f.dataset, frames, k, p.particles, f.components, f.component, 1, in);
+        if (f.static_data)
+          os << in << "<DataItem Dimensions=\"" << p.particles << "\" NumberType=\""
+             << (f.integer ? "Int" : "Float") << "\" Precision=\"8\" Format=\"HDF\">" << h5_name
+             << ":" << f.dataset << "</DataItem>\n";
+        else
+          slab(os, h5_name, f.dataset, frames, k, p.particles, f.components, f.component, 1, in);
         os << "          </Attribute>\n";
       }
       os << "        </Grid>\n";

@@ -14,10 +14,12 @@
 namespace bearingsim::output {
 
 struct XdmfScalar {
-  std::string name;     // attribute name in ParaView
-  std::string dataset;  // HDF5 dataset: (frames, N) or (frames, N, components)
-  int components = 1;   // of the dataset's last axis (1: a (frames, N) dataset)
-  int component = 0;    // which one this attribute reads
+  std::string name;          // attribute name in ParaView
+  std::string dataset;       // HDF5 dataset: (frames, N) or (frames, N, components)
+  int components = 1;        // of the dataset's last axis (1: a (frames, N) dataset)
+  int component = 0;         // which one this attribute reads
+  bool static_data = false;  // a (N) dataset, the same in every frame (e.g. `defect`)
+  bool integer = false;      // int64 values (else float64)
 };
 
 struct XdmfPart {

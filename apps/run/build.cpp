@@ -122,6 +122,7 @@ RunParts build_run(RunPlan& plan, bool quiet) {
   calibrate_ball_race_stiffness(plan, rings);  // contact.ball_race_stiffness = "hertz3d"
   parts.calibration_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - calibration_start).count();
+  parts.defects = rings.defects;
   BearingBuild build = make_bearing_model(plan, std::move(rings));
   parts.model = std::move(build.model);
   try {

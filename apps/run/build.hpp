@@ -39,6 +39,7 @@ struct RunParts {
   double packing_s = 0.0;                             // wall time of making the packings
   double calibration_s = 0.0;    // wall time of the hertz3d ball–race stiffness calibration
   nlohmann::json initial_state;  // "rest" or the equilibrium's solve
+  AppliedDefects defects;        // what the packings' spalls moved or removed
 };
 
 // Everything a run of `plan` steps, checked; `quiet` silences the notes on stderr. With

@@ -220,6 +220,33 @@ void MicroContactChannel::append(long long step, double t, mechanics::BearingMod
 
 // --- moving particles -------------------------------------------------------------------
 
+RigidInnerRingChannel::RigidInnerRingChannel(Recorder& recorder,
+                                             const mechanics::BearingModel& model)
+    : position_(recorder.file().create_time_series(
+          "/particles/inner_ring/current_position",
+          {model.ring_packing(mechanics::inner_race).size(), 2}, DType::float64, {1, 0})) {
+  const std::string group = "/particles/inner_ring";
+  const std::size_t n = model.ring_packing(mechanics::inner_race).size();
+  set_unit(recorder.file(), group + "/current_position", "m");
+  recorder.file().set_attribute(group + "/current_position", "meaning",
+                                "world positions: shaft position + R(shaft angle)·position [m]");
+  output::XdmfPart xdmf = point_part(recorder.file(), group, n, std::nullopt);
+  xdmf.position_dataset = group + "/current_position/value";
+  recorder.add_xdmf_part(std::move(xdmf));
+  xy_.resize(2 * n);
+}
+
+void RigidInnerRingChannel::append(long long step, double t, mechanics::BearingModel& model) {
+  const mechanics::Packing& ring = model.ring_packing(mechanics::inner_race);
+  const double c = std::cos(model.shaft_angle()), s = std::sin(model.shaft_angle());
+  const double x0 = model.shaft_x(), y0 = model.shaft_y();
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    xy_[2 * i] = x0 + c * ring.x[i] - s * ring.y[i];
+    xy_[2 * i + 1] = y0 + s * ring.x[i] + c * ring.y[i];
+  }
+  position_.append(step, t, xy_);
+}
+
 PartFieldsChannel::PartFieldsChannel(Recorder& recorder, mechanics::BearingModel& model, int part)
     : part_(part) {
   const mechanics::ParticleFields& fields = *model.particle_fields();

@@ -90,6 +90,19 @@ class PartFieldsChannel final : public FrameChannel {
   std::vector<double> xy_, stress_values_, von_mises_values_;
 };
 
+// Rigid rings with output.inner_ring_frames: /particles/inner_ring/current_position, the
+// inner ring's as-built particles carried by the shaft (world = shaft position + R(shaft
+// angle)·local) at every frame, and the XDMF part "inner_ring" drawn from it.
+class RigidInnerRingChannel final : public FrameChannel {
+ public:
+  RigidInnerRingChannel(Recorder& recorder, const mechanics::BearingModel& model);
+  void append(long long step, double t, mechanics::BearingModel& model) override;
+
+ private:
+  output::TimeSeries position_;
+  std::vector<double> xy_;
+};
+
 // /observables/resistance, ball_resistance, conducting_balls, open_circuit.
 class ResistanceChannel final : public SampleChannel {
  public:

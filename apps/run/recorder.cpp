@@ -9,6 +9,7 @@
 
 #include <cstdlib>
 
+#include "run/defect_marks.hpp"
 #include "run/frame_channels.hpp"
 #include "run/setup.hpp"
 #include "version.hpp"
@@ -41,7 +42,7 @@ void write_h5md_metadata(output::H5File& file) {
 
 Recorder::Recorder(const std::filesystem::path& path, const Scene& scene, const RunPlan& plan,
                    mechanics::BearingModel& model, double frame_interval_s,
-                   const Provenance& provenance)
+                   const Provenance& provenance, const AppliedDefects& defects)
     : path_(path),
       file_(output::H5File::create(path)),
       frame_options_{std::size_t(plan.output.flush_frames), 0},
@@ -49,6 +50,33 @@ Recorder::Recorder(const std::filesystem::path& path, const Scene& scene, const 
       frame_interval_s_(frame_interval_s) {
   write_static_layout(scene, plan, model, provenance);
   add_standard_channels(plan, model);
+  write_defect_marks(plan, defects, model);
+}
+
+// Scenes with defects: each part's `defect` flags (static, int64; docs/output.md "Defects"),
+// also as an attribute of the part in results.xdmf.
+void Recorder::write_defect_marks(const RunPlan& plan, const AppliedDefects& defects,
+                                  const mechanics::BearingModel& model) {
+  if (plan.defects.empty()) return;
+  const DefectMarks marks = mark_defects(plan, defects, model);
+  defects_summary_ = marks.summary;
+  const std::vector<std::pair<std::string, const std::vector<std::int64_t>*>> parts = {
+      {"outer_ring", &marks.rings[mechanics::outer_race]},
+      {"inner_ring", &marks.rings[mechanics::inner_race]},
+      {"housing", &marks.housing},
+      {"balls", &marks.balls}};
+  for (const auto& [name, values] : parts) {
+    if (values->empty()) continue;
+    const std::string dataset = "/particles/" + name + "/defect";
+    file_.write_dataset(dataset, std::span<const std::int64_t>(*values), {values->size()});
+    file_.set_attribute(dataset, "flags",
+                        "bits: 1 recessed by a race spall, 2 beside a spall's pit (touched a "
+                        "removed particle), 4 a crack's face (an end of a cut bond), 8 a ball "
+                        "with a flat; 0 sound");
+    for (output::XdmfPart& part : xdmf_parts_)
+      if (part.name == name && !part.frame_rows)
+        part.fields.push_back({"defect", dataset, 1, 0, true, true});
+  }
 }
 
 void Recorder::write_static_layout(const Scene& scene, const RunPlan& plan,
@@ -70,13 +98,17 @@ void Recorder::write_static_layout(const Scene& scene, const RunPlan& plan,
     write_h5md_box(file_, group);
     // Rigid rings: their as-built particles in every frame of the XDMF; the inner ring's in
     // the shaft's frame (its rotation shows in the shaft's and the balls' points).
-    if (!moving_rings)
+    // With output.inner_ring_frames the inner ring's part is RigidInnerRingChannel's.
+    const bool turning_inner = race == mechanics::inner_race && plan.output.inner_ring_frames;
+    if (!moving_rings && !turning_inner)
       add_xdmf_part(point_part(file_, group, model.ring_packing(race).size(), std::nullopt, true));
     file_.set_attribute(
         group, "frame",
         race == mechanics::outer_race
             ? (moving_rings ? "world (as built; current_position per frame)" : "world (fixed)")
-            : "shaft: world = shaft position + R(shaft angle)·local");
+            : (turning_inner ? "shaft: world = shaft position + R(shaft angle)·local "
+                               "(current_position per frame)"
+                             : "shaft: world = shaft position + R(shaft angle)·local"));
   }
   if (const auto* fields = model.particle_fields()) {
     const auto& housing = fields->part_packing(mechanics::part_housing);
@@ -95,6 +127,8 @@ void Recorder::add_standard_channels(const RunPlan& plan, mechanics::BearingMode
          {mechanics::part_outer_ring, mechanics::part_inner_ring, mechanics::part_housing})
       if (model.particle_fields()->part_size(part) > 0)
         add_frame_channel(std::make_unique<PartFieldsChannel>(*this, model, part));
+  if (!model.particle_fields() && plan.output.inner_ring_frames)
+    add_frame_channel(std::make_unique<RigidInnerRingChannel>(*this, model));
   add_frame_channel(std::make_unique<RollingElementsChannel>(*this, plan.bearing.geometry));
   add_frame_channel(std::make_unique<BallLoadChannel>(*this, model.balls()));
   add_frame_channel(std::make_unique<ShaftChannel>(*this, plan.bearing.geometry));

@@ -22,6 +22,7 @@
 namespace bearingsim::app {
 
 struct RunPlan;
+struct AppliedDefects;
 
 // One recorded quantity of the output frames.
 class FrameChannel {
@@ -43,10 +44,14 @@ class Recorder {
   // Creates `path` (truncating it) with the run's static layout: root attributes, the rings'
   // as-built particles, and the standard channels the plan asks for. frame_interval_s is the
   // schedule's (for the summary). `scene` is the resolved scene (with_catalogue_values).
+  // `defects`: what the packings' spalls moved or removed, for the particles' defect flags.
   Recorder(const std::filesystem::path& path, const Scene& scene, const RunPlan& plan,
-           mechanics::BearingModel& model, double frame_interval_s, const Provenance& provenance);
+           mechanics::BearingModel& model, double frame_interval_s, const Provenance& provenance,
+           const AppliedDefects& defects);
 
   output::H5File& file() { return file_; }
+  // The summary's "defects" (what was applied); null for a scene without defects.
+  const nlohmann::json& defects_summary() const { return defects_summary_; }
   // A series with the plan's chunking for frames (output.flush_frames) or for samples.
   output::TimeSeries frame_series(const std::string& group, const output::Shape& shape,
                                   output::DType dtype = output::DType::float64);
@@ -69,6 +74,8 @@ class Recorder {
   void write_static_layout(const Scene& scene, const RunPlan& plan,
                            const mechanics::BearingModel& model, const Provenance& provenance);
   void add_standard_channels(const RunPlan& plan, mechanics::BearingModel& model);
+  void write_defect_marks(const RunPlan& plan, const AppliedDefects& defects,
+                          const mechanics::BearingModel& model);
 
   std::filesystem::path path_;
   output::H5File file_;
@@ -79,6 +86,7 @@ class Recorder {
   std::vector<output::XdmfPart> xdmf_parts_;
   std::vector<double> frame_times_;
   long long last_frame_step_ = -1;
+  nlohmann::json defects_summary_;
 };
 
 }  // namespace bearingsim::app

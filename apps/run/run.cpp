@@ -191,6 +191,36 @@ class RunLoop {
   LoopResult result_;
 };
 
+// DIR/run.log (docs/output.md): what made the run and where from at its start, how it ended
+// at its end; a failure's full solver text goes between (condense_to_run_log). A killed run
+// leaves the first part.
+void start_run_log(const std::filesystem::path& dir, const Provenance& provenance,
+                   const Scene& scene) {
+  std::ofstream log(dir / "run.log", std::ios::app);
+  log << provenance_comment(provenance).substr(2) << "scene " << scene.origin() << "\n";
+  for (const std::string& o : scene.overrides()) log << "  --set " << o << "\n";
+  log << "output " << dir.string() << "\n";
+}
+
+void finish_run_log(const std::filesystem::path& dir, const LoopResult& result, const json& summary,
+                    double wall_s) {
+  std::ofstream log(dir / "run.log", std::ios::app);
+  const std::string frames =
+      summary.contains("output")
+          ? std::to_string(summary["output"].value("frames", 0)) + " frames in results.h5"
+          : "no frames";
+  const double simulated =
+      summary.contains("time") ? summary["time"].value("simulated_s", 0.0) : 0.0;
+  char line[256];
+  std::snprintf(line, sizeof line, "%s after %.3f s of wall time: %lld steps, t = %.9g s, %s\n",
+                result.status.c_str(), wall_s, result.steps, simulated, frames.c_str());
+  log << line;
+  if (!result.error.empty()) log << "error: " << result.error << "\n";
+  log << "wrote scene.toml, results.h5, summary.json"
+      << (summary.contains("output") && summary["output"].contains("xdmf") ? ", results.xdmf" : "")
+      << ", run.log\n";
+}
+
 // Nothing is written before the scene has been accepted; then the folder is this run's
 // (docs/output.md): locked, an earlier run cleared, the scene as it runs written.
 // scene.toml is the resolved scene: every key with the value it ran with (defaults and the
@@ -203,6 +233,7 @@ output::RunFolder claim_output_folder(const Scene& resolved, const RunOptions& o
       provenance_comment(provenance) + "# The scene as it ran (" + resolved.origin() +
           "), every value resolved: defaults and catalogue values included\n" +
           resolved.effective_toml());
+  start_run_log(options.out_dir, provenance, resolved);
   return folder;
 }
 
@@ -270,7 +301,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   const RunOptions run_options = with_healthy_twin(scene, options, twin_s);
   RunSchedule schedule = RunSchedule::for_plan(plan);
   Recorder recorder(options.out_dir / "results.h5", resolved, plan, *parts.model,
-                    schedule.frame_interval_s(), provenance);
+                    schedule.frame_interval_s(), provenance, parts.defects);
   std::optional<ElectricalSampler> sampler;
   if (parts.circuit) sampler.emplace(*parts.circuit, plan, run_options);
   Summarisers summarisers = make_summarisers(plan, *parts.model, parts.circuit.get());
@@ -307,8 +338,10 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& options) {
   if (twin_s > 0.0) summary["timing"]["healthy_twin_s"] = twin_s;
   summary["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
   summary["provenance"] = provenance_json(provenance);
+  if (!recorder.defects_summary().is_null()) summary["defects"] = recorder.defects_summary();
   summary["output"] = recorder.finish(result.status, result.error);
   output::write_json_atomically(options.out_dir / "summary.json", summary);
+  finish_run_log(options.out_dir, result, summary, seconds_since(wall_start));
 
   RunOutcome outcome;
   outcome.status = result.status;

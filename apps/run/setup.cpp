@@ -538,6 +538,7 @@ void read_output(const Scene& scene, RunPlan& plan) {
   plan.output.flush_frames = int_key(scene, "output.flush_frames");
   plan.output.effective_law = scene.boolean("output.effective_law");
   plan.output.progress_interval = scene.number("output.progress_interval");
+  plan.output.inner_ring_frames = scene.boolean("output.inner_ring_frames");
   // A snapshot past the end cannot be taken: it is dropped, so that a shorter
   // --set time.duration (or `netlist --at`) does not need the list edited too. It is said so
   // only where the user chose the snapshots against the duration: the list given with --set,
@@ -605,10 +606,13 @@ RingPackings make_ring_packings(const RunPlan& plan) {
     const double R = outer ? g.effective_outer_race_radius() : g.inner_race_radius;
     // ψ from the load direction; the inner ring's frame is the world's at t = 0.
     const mechanics::RaceSpall spall{load_dir + d.angle, d.width, d.depth};
-    if (plan.elastic)
-      mechanics::remove_race_spall(ring, R, outer, spall);
-    else
-      mechanics::recess_race_spall(ring, R, outer, spall);
+    if (plan.elastic) {
+      mechanics::remove_race_spall(ring, R, outer, spall, &rings.defects.removed[d.race]);
+    } else {
+      const std::vector<int> moved = mechanics::recess_race_spall(ring, R, outer, spall);
+      auto& recessed = rings.defects.recessed[d.race];
+      recessed.insert(recessed.end(), moved.begin(), moved.end());
+    }
   }
   return rings;
 }

@@ -2,6 +2,7 @@
 // that name the scene key.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -28,6 +29,7 @@ struct OutputPlan {
   int flush_frames = 0;
   bool effective_law = false;
   double progress_interval = 0.0;  // [s] of wall time
+  bool inner_ring_frames = false;  // rigid rings: the inner ring's world positions per frame
 };
 
 struct ElectricalPlan {
@@ -95,8 +97,16 @@ struct RunPlan {
 RunPlan plan_run(const Scene& scene);
 
 // The packings of a plan, from the cache or generated (then cached).
+// What make_ring_packings cut into the packings, by race (mechanics::outer_race,
+// inner_race), for the output's defect marks (docs/output.md, "Defects").
+struct AppliedDefects {
+  std::array<std::vector<int>, 2> recessed;   // rigid rings: the particles a spall moved
+  std::array<mechanics::Packing, 2> removed;  // elastic rings: those a spall removed, as built
+};
+
 struct RingPackings {
   mechanics::Packing outer, inner;
+  AppliedDefects defects;
 };
 RingPackings make_ring_packings(const RunPlan& plan);
 

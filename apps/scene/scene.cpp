@@ -934,6 +934,10 @@ std::vector<KeySpec> make_keys() {
        "Seconds between progress lines when stderr is not a terminal.",
        {},
        above(0)},
+      {"output.inner_ring_frames", K::boolean, "false", "-",
+       "Rigid rings: also write the inner ring's world positions at every frame "
+       "(/particles/inner_ring/current_position), so that results.xdmf draws it turning with "
+       "the shaft; 16 bytes per inner-ring particle and frame (155 kB a frame for the 6208)."},
   };
 }
 

@@ -509,7 +509,19 @@ BondedBodyFacts ElasticBearing::bonded_facts() const {
   facts.shaft_mass = shaft_mass();
   clamp_reaction(facts.clamp_reaction_x, facts.clamp_reaction_y);
   facts.neighbour_list_rebuilds = list_rebuilds_;
+  facts.cut_bonds = solid_->cut_bonds().size();
   return facts;
+}
+
+std::vector<int> ElasticBearing::crack_face_particles(int part) const {
+  const std::size_t first = part_offset(part), n = part_size(part);
+  std::vector<int> faces;
+  for (const auto& [i, j] : solid_->cut_bonds())
+    for (const int k : {i, j})
+      if (std::size_t(k) >= first && std::size_t(k) < first + n) faces.push_back(int(k - first));
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  return faces;
 }
 
 std::string ElasticBearing::check_state() const {

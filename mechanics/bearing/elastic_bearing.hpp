@@ -125,6 +125,7 @@ class ElasticBearing final : public RollingBearing, public ParticleFields {
                    std::vector<double>& von_mises) override;
   bool has_stress() const override { return elastic_.stress; }
   BondedBodyFacts bonded_facts() const override;
+  std::vector<int> crack_face_particles(int part) const override;
   std::size_t clamped_particles() const { return clamped_.size(); }
   std::size_t shaft_particles() const { return bore_.size(); }
   std::span<const int> clamped() const { return clamped_; }     // indices in solid()

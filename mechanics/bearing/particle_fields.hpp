@@ -22,6 +22,7 @@ struct BondedBodyFacts {
   double shaft_mass = 0.0;                                // [kg]
   double clamp_reaction_x = 0.0, clamp_reaction_y = 0.0;  // [N] what the supports carry
   long long neighbour_list_rebuilds = 0;
+  std::size_t cut_bonds = 0;  // touching pairs a crack kept from being bonded (§10.3)
 };
 
 class ParticleFields {
@@ -42,6 +43,9 @@ class ParticleFields {
   virtual void part_stress(int part, std::vector<double>& sxx_syy_sxy,
                            std::vector<double>& von_mises) = 0;
   virtual BondedBodyFacts bonded_facts() const = 0;
+  // The part's particles (indices into part_packing) at an end of a bond a crack cut: the
+  // crack's faces (docs/model.md §10.3). Sorted, each once.
+  virtual std::vector<int> crack_face_particles(int part) const = 0;
 };
 
 }  // namespace bearingsim::mechanics

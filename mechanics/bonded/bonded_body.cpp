@@ -126,8 +126,10 @@ BondedBody::BondedBody(const Packing& packing, const BondedBodySettings& setting
     std::erase_if(pairs, [&](const std::pair<int, int>& pair) {
       for (const BondCut& cut : settings.cuts)
         if (crosses(cut, packing.x[pair.first], packing.y[pair.first], packing.x[pair.second],
-                    packing.y[pair.second]))
+                    packing.y[pair.second])) {
+          cut_bonds_.push_back(pair);
           return true;
+        }
       return false;
     });
   const std::size_t nb = pairs.size();

@@ -38,6 +38,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "mechanics/bonded/beam_bond.hpp"
@@ -93,6 +94,8 @@ class BondedBody {
   double mean_coordination() const { return 2.0 * bond_count() / size(); }
   int bond_i(std::size_t b) const { return bond_i_[b]; }
   int bond_j(std::size_t b) const { return bond_j_[b]; }
+  // The touching pairs (i < j) that settings.cuts kept from being bonded (cracks).
+  const std::vector<std::pair<int, int>>& cut_bonds() const { return cut_bonds_; }
   BeamStiffness bond_stiffness(std::size_t b) const;
   std::size_t bonds_of(std::size_t i) const {
     return std::size_t(jend_start_[i + 1] - jend_start_[i]) +
@@ -244,6 +247,7 @@ class BondedBody {
   std::vector<double> inv_mx_, inv_my_, inv_j_;  // 0 on a fixed degree of freedom
   // bonds (i < j), sorted by (i, j)
   std::vector<int> bond_i_, bond_j_;
+  std::vector<std::pair<int, int>> cut_bonds_;
   std::vector<double> bond_len_, bond_ka_, bond_kb_, bond_n0x_, bond_n0y_;
   std::vector<double> bond_eta_a_, bond_eta_b_;  // damper time constants [s]
   // The loads of bond b on its ends, one array each (vector stores in the bond pass): the

@@ -36,7 +36,7 @@ std::vector<int> recess_race_spall(Packing& ring, double race_radius, bool race_
 }
 
 int remove_race_spall(Packing& ring, double race_radius, bool race_is_inner_edge,
-                      const RaceSpall& spall) {
+                      const RaceSpall& spall, Packing* removed_particles) {
   Packing kept;
   kept.fraction = ring.fraction;
   int removed = 0;
@@ -46,6 +46,11 @@ int remove_race_spall(Packing& ring, double race_radius, bool race_is_inner_edge
                                             : race_radius - (rho + ring.radius[i]);
     if (in_arc(ring.x[i], ring.y[i], race_radius, spall) && below < spall.depth) {
       ++removed;
+      if (removed_particles != nullptr) {
+        removed_particles->x.push_back(ring.x[i]);
+        removed_particles->y.push_back(ring.y[i]);
+        removed_particles->radius.push_back(ring.radius[i]);
+      }
       continue;
     }
     kept.x.push_back(ring.x[i]);

@@ -25,8 +25,9 @@ std::vector<int> recess_race_spall(Packing& ring, double race_radius, bool race_
 
 // Elastic rings: bonded particles cannot move into each other, so the spall removes the
 // particles of the arc whose surface comes within `depth` of the race (at least the
-// surface layer: the pit is as deep as that layer, at least `depth`). Returns how many.
+// surface layer: the pit is as deep as that layer, at least `depth`). Returns how many;
+// appends them to `removed_particles` when given (the output marks the pit's edge).
 int remove_race_spall(Packing& ring, double race_radius, bool race_is_inner_edge,
-                      const RaceSpall& spall);
+                      const RaceSpall& spall, Packing* removed_particles = nullptr);
 
 }  // namespace bearingsim::mechanics

@@ -14,7 +14,19 @@ env -u BEARINGSIM_DATA "$work/prefix/bin/bearingsim" --version | grep -E '^beari
 test -f "$work/prefix/share/bearingsim/data/bearings/6208.toml"
 test -f "$work/prefix/share/bearingsim/report/bearingsim_report.py"
 test -f "$work/prefix/lib/cmake/bearingsim/bearingsimConfig.cmake"
-if command -v help2man > /dev/null; then test -s "$work/prefix/share/man/man1/bearingsim.1"; fi
+# The man page (help2man, installed by scripts/install-deps.sh): this version, every subcommand
+# that --help lists.
+man="$work/prefix/share/man/man1/bearingsim.1"
+if command -v help2man > /dev/null; then
+  version=$(env -u BEARINGSIM_DATA "$work/prefix/bin/bearingsim" --version | awk '{print $2; exit}')
+  grep -q "^\.TH BEARINGSIM \"1\" .* \"bearingsim $version\"" "$man"
+  subcommands=$(env -u BEARINGSIM_DATA "$work/prefix/bin/bearingsim" --help |
+                sed -n '/^Subcommands:/,$p' | awk 'NR > 1 && NF {print $1}')
+  test -n "$subcommands"
+  for sub in $subcommands; do
+    grep -qx "$sub" "$man" || { echo "the man page lacks the subcommand $sub"; exit 1; }
+  done
+fi
 # The installed program reads the installed catalogue: a scene naming catalogue entries.
 env -u BEARINGSIM_DATA "$work/prefix/bin/bearingsim" scene "$work/prefix/share/bearingsim/data/scenes/6208_rigid_static.toml" > scene.toml
 grep -q "^name = .6208" scene.toml

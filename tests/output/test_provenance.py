@@ -142,6 +142,15 @@ def check_folder(name, folder, build, started_before):
     first = text.splitlines()[0]
     check(p["git_commit"] in first and p["started_utc"] in first and p["host"] in first,
           f"{name}: scene.toml's first line: {first}")
+    log = (folder / "run.log").read_text().splitlines()
+    t = summary["time"]
+    ending = (f"{summary['status']} after " if "status" in summary else "complete after ")
+    check(log and log[0] == first[2:] and log[1] == f"scene {summary['scene']['origin']}"
+          and any(l.startswith(ending) and l.endswith(
+              f": {t['steps']} steps, t = {t['simulated_s']:.9g} s, "
+              f"{summary['output']['frames']} frames in results.h5") for l in log)
+          and all(f"  --set {o}" in log for o in summary["scene"].get("overrides", [])),
+          f"{name}: run.log says what ran and how it ended ({len(log)} lines)")
     return summary, text
 
 

@@ -26,6 +26,7 @@ import json
 import subprocess
 import sys
 import tempfile
+import tomllib
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -184,6 +185,171 @@ def check_run(name, folder):
               f"{name}: the stress field is in the XDMF ({sorted(attrs)})")
 
 
+# --- defects and the turning inner ring (docs/output.md, "Defects" and "ParaView") ---------
+
+FLAG_RECESSED, FLAG_PIT_EDGE, FLAG_CRACK_FACE, FLAG_BALL_FLAT = 1, 2, 4, 8
+RIGID_DEFECT = SMALL + ["--set", "time.dt=2e-8", "--set", "time.duration=0.0004", "--set",
+                        "shaft.ramp_start=0.0001", "--set", "shaft.ramp=0.0001", "--set",
+                        "output.interval=0.0001", "--set", "diagnosis.baseline=\"none\""]
+ELASTIC_DEFECTS = """
+[[defects]]
+kind = "outer_race_spall"
+angle_deg = 0.0
+width_m = 1.5e-3
+depth_m = 5.0e-5
+
+[[defects]]
+kind = "crack"
+race = "inner"
+angle_deg = 30.0
+length_m = 1.0e-3
+below_surface_m = 1.0e-3
+orientation_deg = 90.0
+"""
+
+
+def frame_part(folder, k, part):
+    """Part `part` of frame k as the XDMF names it: (geometry, attributes)."""
+    root = ET.parse(folder / "results.xdmf").getroot()
+    grid = root.find("Domain/Grid").findall("Grid")[k].find(f"Grid[@Name='{part}']")
+    problems = []
+    with h5py.File(folder / "results.h5", "r", locking=False) as h5:
+        geometry = read_item(grid.find("Geometry/DataItem"), h5, problems)
+        attributes = {a.get("Name"): read_item(a.find("DataItem"), h5, problems)
+                      for a in grid.findall("Attribute")}
+    return geometry, attributes, problems
+
+
+def touching_pairs(xy, r, max_gap):
+    """Pairs (i < j) whose gap is below max_gap (brute force by cells of 2·r_max)."""
+    cell = 2 * r.max() + max_gap
+    keys = np.floor(xy / cell).astype(int)
+    buckets = {}
+    for i, key in enumerate(map(tuple, keys)):
+        buckets.setdefault(key, []).append(i)
+    pairs = []
+    for (cx, cy), items in buckets.items():
+        near = [j for dx in (-1, 0, 1) for dy in (-1, 0, 1) for j in buckets.get((cx + dx, cy + dy), [])]
+        near = np.array(near)
+        for i in items:
+            js = near[near > i]
+            gap = np.hypot(*(xy[js] - xy[i]).T) - r[js] - r[i]
+            pairs += [(i, j) for j in js[gap < max_gap]]
+    return pairs
+
+
+def crosses(cut, a, b):
+    side = lambda p, q, s: (q[0] - p[0]) * (s[1] - p[1]) - (q[1] - p[1]) * (s[0] - p[0])
+    c0, c1 = cut
+    return side(c0, c1, a) * side(c0, c1, b) < 0 and side(a, b, c0) * side(a, b, c1) < 0
+
+
+def check_rigid_defects(cli, scenes, tmp):
+    """An inner-race spall with output.inner_ring_frames: the recessed particles are those that
+    differ from the healthy twin's packing, by the depth; the turning ring is shaft + R·local."""
+    scene = scenes / "6208_defect_inner.toml"
+    folder, healthy = tmp / "defect_inner", tmp / "defect_inner_healthy"
+    subprocess.run([cli, "run", str(scene), "--quiet", "--out", str(folder), *RIGID_DEFECT,
+                    "--set", "output.inner_ring_frames=true"], check=True)
+    text = scene.read_text().split("[[defects]]")[0]
+    (tmp / "healthy.toml").write_text(text)
+    subprocess.run([cli, "run", str(tmp / "healthy.toml"), "--quiet", "--out", str(healthy),
+                    *RIGID_DEFECT], check=True)
+    summary = json.loads((folder / "summary.json").read_text())
+    with h5py.File(folder / "results.h5", "r") as h5, h5py.File(healthy / "results.h5", "r") as h0:
+        local, flags = h5["/particles/inner_ring/position"][()], h5["/particles/inner_ring/defect"][()]
+        moved = np.any(local != h0["/particles/inner_ring/position"][()], axis=1)
+        shaft_xy = h5["/particles/shaft/position/value"][:, 0, :]
+        shaft_angle = h5["/particles/shaft/angle/value"][:, 0]
+        outer_flags = h5["/particles/outer_ring/defect"][()]
+        check("/particles/inner_ring/defect" not in h0 and "defects" not in json.loads(
+            (healthy / "summary.json").read_text()), "defect_inner: a scene without defects writes none")
+    depth = tomllib.loads(scene.read_text())["defects"][0]["depth_m"]
+    rho = np.hypot(*local.T)
+    with h5py.File(healthy / "results.h5", "r") as h0:
+        rho0 = np.hypot(*h0["/particles/inner_ring/position"][()].T)
+    check(np.array_equal(flags == FLAG_RECESSED, moved) and moved.sum() > 0
+          and summary["defects"]["recessed_particles"] == moved.sum() and not outer_flags.any(),
+          f"defect_inner: the {moved.sum()} particles flagged recessed are those the spall moved "
+          f"(summary {summary['defects']['recessed_particles']})")
+    check(np.allclose(rho0[moved] - rho[moved], depth, rtol=0, atol=1e-12),
+          "defect_inner: each moved 50 um inwards (the spall's depth)")
+    worst, k_last = 0.0, len(shaft_angle) - 1
+    for k in range(len(shaft_angle)):
+        geometry, attributes, problems = frame_part(folder, k, "inner_ring")
+        c, s = np.cos(shaft_angle[k]), np.sin(shaft_angle[k])
+        world = shaft_xy[k] + local @ np.array([[c, s], [-s, c]])
+        worst = max(worst, np.max(np.abs(geometry - world)))
+        if problems or not np.array_equal(attributes["defect"], flags):
+            worst = np.inf
+    check(worst < 1e-15 and shaft_angle[k_last] > 0.05,
+          f"defect_inner: the inner ring of every frame is shaft + R(angle)·local (max error "
+          f"{worst:.2g} m; turned {shaft_angle[k_last]:.3g} rad by the last frame), with its defect flags")
+    ball = tmp / "defect_ball"
+    subprocess.run([cli, "run", str(scenes / "6208_defect_ball.toml"), "--quiet", "--out", str(ball),
+                    *RIGID_DEFECT], check=True)
+    spalled = [d["ball"] for d in tomllib.loads((scenes / "6208_defect_ball.toml").read_text())["defects"]]
+    _, attributes, problems = frame_part(ball, 0, "balls")
+    want = np.zeros(9, int)
+    want[spalled] = FLAG_BALL_FLAT
+    check(not problems and np.array_equal(attributes["defect"], want)
+          and json.loads((ball / "summary.json").read_text())["defects"]["balls_with_flat"] == spalled,
+          f"defect_ball: ball {spalled} flagged with a flat in the XDMF and the summary")
+
+
+def check_elastic_defects(cli, scenes, tmp):
+    """An elastic outer-race spall and an inner-ring crack: the pit's edge is what touched the
+    particles the healthy packing has and this one lacks; the crack's faces are the ends of the
+    touching pairs its segment crosses (docs/model.md §10.3), counted as the summary's cut_bonds."""
+    base = (scenes / "6208_elastic_static.toml").read_text()
+    (tmp / "elastic_defects.toml").write_text(base + ELASTIC_DEFECTS)
+    settings = RUNS["6208_elastic_static"][:-2]  # without the stress field
+    folder, healthy = tmp / "elastic_defects", tmp / "elastic_healthy"
+    subprocess.run([cli, "run", str(tmp / "elastic_defects.toml"), "--quiet", "--out", str(folder),
+                    *settings], check=True)
+    subprocess.run([cli, "run", str(scenes / "6208_elastic_static.toml"), "--quiet", "--out",
+                    str(healthy), *settings], check=True)
+    d = json.loads((folder / "summary.json").read_text())["defects"]
+    parts = ("outer_ring", "housing", "inner_ring")
+    with h5py.File(folder / "results.h5", "r") as h5, h5py.File(healthy / "results.h5", "r") as h0:
+        xy = {p: h5[f"/particles/{p}/position"][()] for p in parts}
+        r = {p: h5[f"/particles/{p}/radius"][()] for p in parts}
+        flags = {p: h5[f"/particles/{p}/defect"][()] for p in parts}
+        outer0, r0 = h0["/particles/outer_ring/position"][()], h0["/particles/outer_ring/radius"][()]
+    mean_radius = np.concatenate(list(r.values())).mean()
+    kept = {tuple(p) for p in xy["outer_ring"]}
+    gone = np.array([p not in kept for p in map(tuple, outer0)])
+    gap = (np.hypot(*(xy["outer_ring"][:, None, :] - outer0[gone][None, :, :]).transpose(2, 0, 1))
+           - r["outer_ring"][:, None] - r0[gone][None, :])
+    edge = np.any(gap < 1e-2 * mean_radius, axis=1)
+    check(gone.sum() == d["removed_particles"] > 0
+          and np.array_equal((flags["outer_ring"] & FLAG_PIT_EDGE) > 0, edge)
+          and d["pit_edge_particles"] == edge.sum(),
+          f"elastic: {gone.sum()} particles removed by the spall, the {edge.sum()} that touched them "
+          f"flagged as the pit's edge")
+    # The crack: inner race R_i = 24 mm, psi = 30 deg from the load direction (-y), 1 mm below
+    # the race, radial (90 deg from the tangent), 1 mm long.
+    psi = -0.5 * np.pi + np.radians(30.0)
+    centre = (0.024 - 1e-3) * np.array([np.cos(psi), np.sin(psi)])
+    along = psi + 0.5 * np.pi + np.radians(90.0)
+    half = 0.5e-3 * np.array([np.cos(along), np.sin(along)])
+    cut = (centre - half, centre + half)
+    ring = xy["inner_ring"]
+    pairs = [(i, j) for i, j in touching_pairs(ring, r["inner_ring"], 1e-2 * mean_radius)
+             if crosses(cut, ring[i], ring[j])]
+    faces = np.zeros(len(ring), bool)
+    for i, j in pairs:
+        faces[i] = faces[j] = True
+    check(len(pairs) == d["cut_bonds"] > 0
+          and np.array_equal((flags["inner_ring"] & FLAG_CRACK_FACE) > 0, faces)
+          and not (flags["outer_ring"] & FLAG_CRACK_FACE).any(),
+          f"elastic: the crack cut {len(pairs)} bonds (summary {d['cut_bonds']}); their "
+          f"{faces.sum()} ends flagged as its faces")
+    _, attributes, problems = frame_part(folder, 0, "outer_ring")
+    check(not problems and np.array_equal(attributes.get("defect"), flags["outer_ring"]),
+          "elastic: results.xdmf carries the outer ring's defect flags")
+
+
 def main():
     cli, scenes = sys.argv[1], Path(sys.argv[2])
     with tempfile.TemporaryDirectory() as tmp:
@@ -192,6 +358,8 @@ def main():
             subprocess.run([cli, "run", str(scenes / f"{name}.toml"), "--quiet", "--out", str(out),
                             *settings], check=True)
             check_run(name, out)
+        check_rigid_defects(cli, scenes, Path(tmp))
+        check_elastic_defects(cli, scenes, Path(tmp))
     print(f"{passed} passed, {failed} failed")
     return 0 if failed == 0 and passed > 0 else 1
 
