@@ -38,9 +38,9 @@ json line_json(const diagnosis::LineResult& r, bool baseline) {
     for (std::size_t i = 0; i < r.harmonic_rise_db.size() && i < j["harmonics"].size(); ++i)
       j["harmonics"][i]["rise_db"] = r.harmonic_rise_db[i];
     auto timing = [](const diagnosis::ImpactTiming& t) {
-      json j{{"count", t.impacts}, {"resultant", t.resultant}, {"p_value", t.p_value}};
-      if (t.timed) j["frequency_hz"] = t.frequency_hz;  // none when the impacts are too few
-      return j;
+      json timed{{"count", t.impacts}, {"resultant", t.resultant}, {"p_value", t.p_value}};
+      if (t.timed) timed["frequency_hz"] = t.frequency_hz;  // none when the impacts are too few
+      return timed;
     };
     j["impacts"] = {{"signal", timing(r.timing)}, {"envelope", timing(r.envelope_timing)}};
   }

@@ -474,10 +474,10 @@ void print_measurement_comparison(std::ostream& out, const MeasurementComparison
   std::snprintf(row, sizeof row, "  %-30s %-30s %s\n", "simulated [Hz, Ohm]", "measured [Hz, Ohm]",
                 "simulated at the measured line");
   out << row;
+  auto cell = [](const std::vector<SpectralLine>& l, std::size_t k) {
+    return k < l.size() ? g(l[k].frequency_hz) + "  " + g(l[k].amplitude, 4) : std::string("-");
+  };
   for (std::size_t i = 0; i < std::max(c.simulated_lines.size(), c.measured_lines.size()); ++i) {
-    auto cell = [](const std::vector<SpectralLine>& l, std::size_t i) {
-      return i < l.size() ? g(l[i].frequency_hz) + "  " + g(l[i].amplitude, 4) : std::string("-");
-    };
     std::snprintf(row, sizeof row, "  %-30s %-30s %s\n", cell(c.simulated_lines, i).c_str(),
                   cell(c.measured_lines, i).c_str(),
                   i < c.simulated_at_measured_lines.size()
