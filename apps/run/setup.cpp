@@ -422,6 +422,9 @@ void read_contact(const Scene& scene, RunPlan& plan) {
   // Above a few times critical the damper alone sets the explicit step limit (≈ 1/(ζω)):
   // the key's limit [0, 5].
   c.damping_ratio = scene.number("contact.damping_ratio");
+  c.normal_damping = scene.string("contact.normal_damping") == "ball_approach"
+                         ? mechanics::NormalDamping::ball_approach
+                         : mechanics::NormalDamping::micro_contact;
   plan.hertz3d_stiffness = scene.string("contact.ball_race_stiffness") == "hertz3d";
   plan.bearing.neighbour_skin = scene.number("contact.neighbour_skin");
   // A skin beyond a quarter ball puts whole races into every ball's list.

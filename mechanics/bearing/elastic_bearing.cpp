@@ -313,6 +313,7 @@ void ElasticBearing::forces(const Law& law) {
     particle_loads_.clear();
   }
   const double rb = e.ball_radius;
+  const bool damp_approach = config_.contact.normal_damping == NormalDamping::ball_approach;
   for (int race = 0; race < 2; ++race) {
     const Race& r = races_[race];
     BondedBody& bb = *solid_;
@@ -328,6 +329,12 @@ void ElasticBearing::forces(const Law& law) {
       const double vxb = e.ball_vx[b], vyb = e.ball_vy[b], wb = e.ball_w[b];
       double fx = 0.0, fy = 0.0, torque = 0.0, radial_load = 0.0;
       int count = 0;
+      // ball_approach damping (docs/model.md §2.4): the ball's approach along its ray e_r to
+      // the particle's material, the ring's rotation with the shaft taken out.
+      const double ray_ox = inner ? e.shaft_x : 0.0, ray_oy = inner ? e.shaft_y : 0.0;
+      const double ray_length = std::hypot(xb - ray_ox, yb - ray_oy);
+      const double erx = (xb - ray_ox) / ray_length, ery = (yb - ray_oy) / ray_length;
+      const double spin = inner ? e.shaft_w : 0.0;
       // kFlat: the ball has a spall; its contacts take the flattened ball's geometry
       // (ball_flat.hpp), with the contact point's lever (rx, ry) from the ball's centre.
       auto contacts = [&]<bool kFlat>() {
@@ -356,7 +363,12 @@ void ElasticBearing::forces(const Law& law) {
             vx = vxb + wb * ny * ball_arm - (pvx[i] - pw[i] * ny * particle_arm);
             vy = vyb - wb * nx * ball_arm - (pvy[i] + pw[i] * nx * particle_arm);
           }
-          const double vn = vx * nx + vy * ny;
+          double vn = vx * nx + vy * ny;
+          if (damp_approach) {
+            const double rel_x = vxb - pvx[i] - spin * (py[i] - ray_oy);
+            const double rel_y = vyb - pvy[i] + spin * (px[i] - ray_ox);
+            vn = (rel_x * erx + rel_y * ery) * (erx * nx + ery * ny);
+          }
           const double vt = -vx * ny + vy * nx;
           const ContactForce f = contact_force<Law, kFriction, kDamping>(
               law, r.with_ball[s], mu, delta, vn, vt, dt, list.tangential[k]);

@@ -123,6 +123,7 @@ void RigidBearing::forces(const Law& law) {
   if constexpr (kRecord) begin_recording();
   const double cs = std::cos(e.shaft_angle), sn = std::sin(e.shaft_angle);
   const double rb = e.ball_radius;
+  const bool damp_approach = config_.contact.normal_damping == NormalDamping::ball_approach;
 
   for (int race = 0; race < 2; ++race) {
     const Race& r = races_[race];
@@ -134,6 +135,14 @@ void RigidBearing::forces(const Law& law) {
       double fx = 0.0, fy = 0.0, torque = 0.0;
       double radial_load = 0.0;
       int count = 0;
+      // With ball_approach damping (docs/model.md §2.4) every contact's damper takes the
+      // ball's approach to the race along its ray, (v_ball − v_race)·e_r, projected on its
+      // normal: e_r·n · approach. The race's rotation is perpendicular to e_r.
+      const double ray_ox = inner ? e.shaft_x : 0.0, ray_oy = inner ? e.shaft_y : 0.0;
+      const double ray_length = std::hypot(xb - ray_ox, yb - ray_oy);
+      const double erx = (xb - ray_ox) / ray_length, ery = (yb - ray_oy) / ray_length;
+      const double approach =
+          (vxb - (inner ? e.shaft_vx : 0.0)) * erx + (vyb - (inner ? e.shaft_vy : 0.0)) * ery;
       // kFlat: the ball has a spall; its contacts take the flattened ball's geometry
       // (ball_flat.hpp), with the contact point's lever (rx, ry) from the ball's centre.
       auto contacts = [&]<bool kFlat>() {
@@ -172,7 +181,7 @@ void RigidBearing::forces(const Law& law) {
             vx -= e.shaft_vx - e.shaft_w * cy;
             vy -= e.shaft_vy + e.shaft_w * cx;
           }
-          const double vn = vx * nx + vy * ny;
+          const double vn = damp_approach ? approach * (erx * nx + ery * ny) : vx * nx + vy * ny;
           const double vt = -vx * ny + vy * nx;
           ContactForce f;
           if constexpr (kOde) {

@@ -11,12 +11,19 @@ namespace bearingsim::mechanics {
 
 enum class ContactLawKind { linear, power };
 
+// Which velocity a ball–race micro-contact's normal damper acts on (docs/model.md §2.4).
+// micro_contact: the contact's own overlap rate, which in rolling is mostly the rate at which
+// the ball runs over the race's particles (the paper); ball_approach: the ball's approach to
+// the race body along its ray, projected on the contact normal (a smooth race's damper).
+enum class NormalDamping { micro_contact, ball_approach };
+
 struct ContactSettings {
   ContactLawKind law = ContactLawKind::linear;
   double exponent = 1.5;            // N of the power law (ignored by the linear law)
   double reference_overlap = 1e-5;  // [m] the power law matches the linear law here
   double friction = 0.1;            // Coulomb coefficient µ
   double damping_ratio = 1.0;       // ζ, 1 = critical (the paper)
+  NormalDamping normal_damping = NormalDamping::micro_contact;  // ball–race contacts only
   double exponent_used() const { return law == ContactLawKind::linear ? 1.0 : exponent; }
 };
 
