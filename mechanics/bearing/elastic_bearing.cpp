@@ -574,7 +574,7 @@ double ElasticBearing::estimate_critical_time_step() const {
   if (k_contact > 0.0) {
     const double w_bonds = 2.0 / dt_bonds, w_contact = std::sqrt(k_contact / m_min);
     const double w = std::sqrt(w_bonds * w_bonds + w_contact * w_contact);
-    limit = std::min(limit, damped_step_limit(w, zeta * w_contact / w));
+    limit = min_step(limit, damped_step_limit(w, zeta * w_contact / w));
   }
   // A ball on all the micro-contacts it can have (as the rigid model counts them) and two
   // cage elements; a cage element between two balls.
@@ -583,15 +583,16 @@ double ElasticBearing::estimate_critical_time_step() const {
     const double delta_max = std::pow(load / std::max(1.0, k_contact), 1.0 / N);
     const double relative_radius =
         1.0 / (1.0 / elements_.ball_radius - 1.0 / geometry_.effective_outer_race_radius());
-    const double half_width = std::sqrt(2.0 * relative_radius * delta_max) + mean;
-    const int per_race = 2 * int(std::ceil(half_width / (2.0 * mean))) + 1;
+    const double per_race = micro_contacts_per_race(
+        delta_max, relative_radius, mean,
+        double(std::max(races_[0].particle.size(), races_[1].particle.size())));
     const double k_cage = tangent(elements_.ball_cage.k);
     const double k = 2 * per_race * k_contact + 2 * k_cage;
     const double w = std::sqrt(k / elements_.ball_mass);
-    limit = std::min(limit, damped_step_limit(w, 0.0));
+    limit = min_step(limit, damped_step_limit(w, 0.0));
     const double track_mass =
         elements_.cage_inertia / (elements_.pitch_radius * elements_.pitch_radius);
-    limit = std::min(limit, damped_step_limit(std::sqrt(2 * k_cage / track_mass), zeta));
+    limit = min_step(limit, damped_step_limit(std::sqrt(2 * k_cage / track_mass), zeta));
   }
   // The shaft on the bonds to the particles it carries.
   {
@@ -604,7 +605,7 @@ double ElasticBearing::estimate_critical_time_step() const {
       k += s.axial + 12.0 * s.bending / (s.length * s.length);
     }
     if (k > 0.0)
-      limit = std::min(limit, damped_step_limit(std::sqrt(k / elements_.shaft_mass), 0.0));
+      limit = min_step(limit, damped_step_limit(std::sqrt(k / elements_.shaft_mass), 0.0));
   }
   return limit;
 }

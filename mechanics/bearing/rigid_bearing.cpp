@@ -322,8 +322,9 @@ double RigidBearing::estimate_critical_time_step() const {
   const double delta_max = std::pow(load / kmax_particle, 1.0 / N);
   const double relative_radius =
       1.0 / (1.0 / elements_.ball_radius - 1.0 / geometry_.effective_outer_race_radius());
-  const double half_width = std::sqrt(2.0 * relative_radius * delta_max) + mean_radius;
-  const int per_race = 2 * int(std::ceil(half_width / (2.0 * mean_radius))) + 1;
+  const double per_race =
+      micro_contacts_per_race(delta_max, relative_radius, mean_radius,
+                              double(std::max(races_[0].radius.size(), races_[1].radius.size())));
   const double k_particle = tangent(kmax_particle);
   const double k_cage = tangent(elements_.ball_cage.k);
   const double zeta = config_.effects.damping ? c.damping_ratio : 0.0;
@@ -333,7 +334,7 @@ double RigidBearing::estimate_critical_time_step() const {
   auto body = [&](double stiffness_sum, double inertia, double damping_sum) {
     const double omega = std::sqrt(stiffness_sum / inertia);
     const double z = damping_sum / (2.0 * std::sqrt(stiffness_sum * inertia));
-    limit = std::min(limit, damped_step_limit(omega, z));
+    limit = min_step(limit, damped_step_limit(omega, z));
   };
   // Ball, translation: its micro-contacts on both races and two cage elements.
   {

@@ -140,8 +140,8 @@ void RollingElements::load_shaft(const BearingConfig& config, double weighed_mas
 std::string RollingElements::check(const BearingGeometry& g, double mean) const {
   // A ball may sink into a race by at most half the race layer before it could pass
   // particles that are not in its neighbour search: past that, the run is wrong.
-  const double rmin = g.inner_race_radius + g.ball_radius - 3.0 * mean;
-  const double rmax = g.effective_outer_race_radius() - g.ball_radius + 3.0 * mean;
+  const double rmin = g.inner_race_radius + g.ball_radius - kDeepestBallSink * mean;
+  const double rmax = g.effective_outer_race_radius() - g.ball_radius + kDeepestBallSink * mean;
   auto finite = [](double v) { return std::isfinite(v); };
   // Nothing in a bearing moves faster than sound in steel (~5.9 km/s): a speed beyond is a
   // run that has blown up, whatever its positions still say.

@@ -6,6 +6,7 @@
 // are the models' own.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -25,6 +26,28 @@ inline double sphere_mass(double radius, double density) {
 // Stable step of a damped oscillator under the explicit scheme: 2/ω·(sqrt(1+ζ²) − ζ).
 inline double damped_step_limit(double omega, double zeta) {
   return 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
+}
+
+// The smaller of a step limit and another body's: a NaN (a stiffness beyond double's range,
+// at a load near 1e308 N) leaves no stable step, 0, instead of being passed over by std::min.
+inline double min_step(double limit, double step) {
+  return std::isnan(step) ? 0.0 : std::min(limit, step);
+}
+
+// The deepest a ball may sink into a race, in mean particle radii: half the race layer
+// (docs/model.md §2.5); deeper, the watchdog stops the run.
+constexpr double kDeepestBallSink = 3.0;
+
+// The micro-contacts a ball can have on one race at once (docs/model.md §5.2): the particles
+// whose tips its surface dips below at overlap `overlap`, a zone of half-width
+// sqrt(2·R·δ) plus a particle, counted in particle diameters. δ is taken no deeper than a
+// ball may sink (kDeepestBallSink) and the count is never more than the race layer holds,
+// in double: the count, and so the stable step, is monotonic and finite at any load.
+inline double micro_contacts_per_race(double overlap, double relative_radius, double mean_radius,
+                                      double layer_particles) {
+  const double depth = std::min(overlap, kDeepestBallSink * mean_radius);
+  const double half_width = std::sqrt(2.0 * relative_radius * depth) + mean_radius;
+  return std::min(2.0 * std::ceil(half_width / (2.0 * mean_radius)) + 1.0, layer_particles);
 }
 
 // a in (−π, π].

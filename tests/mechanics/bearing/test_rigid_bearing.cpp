@@ -3,6 +3,7 @@
 // conservation of the undamped frictionless system, and neighbour lists that miss nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -192,5 +193,38 @@ TEST(RigidBearing, CentrifugalCancellationIsTheOrbitsInwardForce) {
     const double expected = centrifugal ? 0.0 : -bearing.ball_mass() * v * v / rho;
     EXPECT_NEAR(radial, expected, 1e-9 * bearing.ball_mass() * v * v / rho)
         << "centrifugal " << centrifugal;
+  }
+}
+
+TEST(RigidBearing, StableStepEstimateFallsMonotonicallyAndStaysValidAtAnyLoad) {
+  // docs/model.md §5.2: the estimate over the load, every decade from 1 N to 1e308 N, for the
+  // linear and the power law. It must never rise with the load (a stiffer contact and more
+  // of them), stay finite and non-negative, and — for the linear law, whose stiffness does
+  // not depend on the overlap — never exceed the undamped limit 2/ω of a ball on a single
+  // contact per race, ω = sqrt(2·Kn/m_b), with the paper's Kn = 4·E·r_b·a/(r_b + a).
+  for (const auto law : {ContactLawKind::linear, ContactLawKind::power}) {
+    SCOPED_TRACE(law == ContactLawKind::linear ? "linear" : "power");
+    double previous = 1e300;
+    for (int decade = 0; decade <= 308; decade += 4) {
+      const double load = std::pow(10.0, std::min(decade, 308));
+      SCOPED_TRACE(load);
+      auto config = static_config(law, 1.5);
+      config.drive.load_y = -load;
+      const auto& g = config.geometry;
+      const RigidBearing bearing(config, race_layer(g.outer_race_radius, 1.1e-4, true),
+                                 race_layer(g.inner_race_radius, 1.1e-4, false, 0.1));
+      const double dt = bearing.critical_time_step();
+      EXPECT_TRUE(std::isfinite(dt));
+      EXPECT_GE(dt, 0.0);
+      EXPECT_LE(dt, previous * (1.0 + 1e-12));
+      previous = dt;
+      if (law == ContactLawKind::linear) {
+        const double rb = g.ball_radius, a = 1.1e-4;
+        const double kn = 4.0 * 210e9 * rb * a / (rb + a);
+        const double mb = 4.0 / 3.0 * pi * rb * rb * rb * 7800.0;
+        EXPECT_LT(dt, 2.0 / std::sqrt(2.0 * kn / mb));
+        EXPECT_GT(dt, 0.0);  // a linear contact is never infinitely stiff
+      }
+    }
   }
 }
