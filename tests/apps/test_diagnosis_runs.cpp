@@ -13,10 +13,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "apps/output/h5file.hpp"
 #include "cli_helpers.hpp"
 
 namespace fs = std::filesystem;
@@ -127,6 +130,36 @@ TEST(DiagnosisRuns, HealthyPhysicalBearingShowsTheVaryingComplianceLineAtBpfo) {
   // Nothing turns with the shaft: no shaft line, no BPFI.
   EXPECT_LT(s["diagnosis"]["lines"]["shaft"]["snr_db"].get<double>(), 6.0);
   EXPECT_LT(s["diagnosis"]["lines"]["BPFI"]["snr_db"].get<double>(), 6.0);
+}
+
+TEST(DiagnosisRuns, BpfoLineOfRStandsFiveTimesAboveTheMedianOfItsSpectrum) {
+  // The physical models (hertz3d, hertz_constriction, AISI 52100): the outer-race ball pass
+  // is visible in R(t) itself. The strongest bin of the run's amplitude spectrum within two
+  // bins of Z·f_cage (from the measured cage speed) against the median of the 50–2000 Hz
+  // bins (bench/bpfo_line.py's measure; docs/studies.md, "The bearing's lines in R(t)").
+  const json s = summary_of(shared_healthy_run());
+  EXPECT_EQ(s["electrical"]["model"], "hertz_constriction");
+  EXPECT_EQ(s["ball_race_stiffness"]["model"], "hertz3d");
+  const auto file = bearingsim::output::H5File::open_read_only(shared_healthy_run() / "results.h5");
+  const auto freq = file.read_double_dataset("/observables/resistance_spectrum/frequency").values;
+  const auto amp = file.read_double_dataset("/observables/resistance_spectrum/amplitude").values;
+  ASSERT_EQ(freq.size(), amp.size());
+  ASSERT_GT(freq.size(), 2u);
+  const double df = freq[1] - freq[0];
+  const double bpfo = s["kinematics"]["bpfo_measured_hz"].get<double>();
+  EXPECT_NEAR(bpfo, 283.6, 0.02 * 283.6);
+  double line = 0.0;
+  std::vector<double> band;
+  for (std::size_t k = 0; k < freq.size(); ++k) {
+    if (std::abs(freq[k] - bpfo) <= 2.0 * df) line = std::max(line, amp[k]);
+    if (freq[k] >= 50.0 && freq[k] <= 2000.0) band.push_back(amp[k]);
+  }
+  ASSERT_GT(band.size(), 20u);
+  std::nth_element(band.begin(), band.begin() + band.size() / 2, band.end());
+  const double median = band[band.size() / 2];
+  EXPECT_GE(line, 5.0 * median) << "line " << line << ", median " << median;
+  std::printf("BPFO line %.4g, median 50-2000 Hz %.4g: %.1fx (%.1f Hz bins)\n", line, median,
+              line / median, df);
 }
 
 TEST(DiagnosisRuns, OuterRaceSpallIsBpfoWithinTwoPercent) {
