@@ -371,13 +371,13 @@ std::vector<KeySpec> make_keys() {
        in_closed(0, 5)},
       {"contact.normal_damping",
        K::string,
-       "\"ball_approach\"",
+       "\"micro_contact\"",
        "-",
        "What the normal damper of a ball–race micro-contact acts on. micro_contact: the "
        "contact's own overlap rate, in rolling mostly the rate at which the ball runs over "
        "the race's particles (the paper; it stiffens a rolling ball by 6 % at 500 rad/s); "
        "ball_approach: the ball's approach to the race along its ray, projected on the "
-       "contact normal, as on a smooth race (docs/model.md §2.4).",
+       "contact normal, as on a smooth race (6208_physical_dynamic.toml; docs/model.md §2.4).",
        {"micro_contact", "ball_approach"}},
       {"contact.neighbour_skin",
        K::number,
@@ -1234,7 +1234,6 @@ const std::map<std::string, std::string>& paper_model_defaults() {
   // The paper's choice for each key whose default is a physical model (docs/model.md §13).
   static const std::map<std::string, std::string> table = {
       {"contact.ball_race_stiffness", "\"paper\""},
-      {"contact.normal_damping", "\"micro_contact\""},
       {"electrical.model", "\"paper\""},
       {"materials.ball", "\"steel\""},
       {"materials.rings", "\"steel\""},
