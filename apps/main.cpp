@@ -15,6 +15,7 @@
 #include "run/cases.hpp"
 #include "run/collect.hpp"
 #include "run/compare.hpp"
+#include "run/measurement.hpp"
 #include "run/memory_estimate.hpp"
 #include "run/report.hpp"
 #include "run/run.hpp"
@@ -51,6 +52,8 @@ struct CliOptions {
   bool markdown = false;
   std::string compare_a, compare_b;
   app::CompareOptions compare;
+  app::MeasurementOptions measurement;
+  std::string compare_out;
 };
 
 // The subcommands, by what they produce.
@@ -174,9 +177,23 @@ void add_info_commands(CLI::App& cli, CliOptions& o, Commands& c) {
   c.compare = cli.add_subcommand(
       "compare",
       "Two runs' summary numbers side by side with their relative differences; exit 0 when "
-      "all agree within --rtol, 1 otherwise");
+      "all agree within --rtol, 1 otherwise. With a .csv as B: a measured R(t), |Z|(t) or "
+      "|Z|(f) beside the run A, with error figures and spectral lines (written to "
+      "A/comparison.json)");
   c.compare->add_option("A", o.compare_a, "A results folder (or its summary.json)")->required();
-  c.compare->add_option("B", o.compare_b, "Another results folder (or summary.json)")->required();
+  c.compare
+      ->add_option("B", o.compare_b,
+                   "Another results folder (or summary.json), or a measurement (.csv)")
+      ->required();
+  c.compare->add_option("--from", o.measurement.from_s,
+                        "With a measurement: compare from this time [s] (default: the run's "
+                        "statistics window)");
+  c.compare
+      ->add_option("--lines", o.measurement.lines,
+                   "With a measurement: how many spectral lines to list")
+      ->capture_default_str();
+  c.compare->add_option("--out", o.compare_out,
+                        "With a measurement: the JSON file written (default A/comparison.json)");
   c.compare->add_option("--rtol", o.compare.rtol, "Relative tolerance")->capture_default_str();
   c.compare->add_option("--atol", o.compare.atol, "Absolute tolerance (for numbers near zero)")
       ->capture_default_str();
@@ -248,6 +265,7 @@ int cases_command(const CliOptions& o, bool is_study) {
   const app::Shard parts = o.shard.empty() ? app::Shard{} : app::parse_shard(o.shard);
   if (o.jobs < 1) return fail(app::exit_bad_input, "--jobs must be >= 1");
   int code = 0;
+  const auto started = std::filesystem::file_time_type::clock::now();
   if (is_study) {
     app::StudyOptions options;
     options.out_dir = o.out_dir;
@@ -269,7 +287,12 @@ int cases_command(const CliOptions& o, bool is_study) {
   // The table (and so the report) is rank 0's, and no shard's.
   const bool table = app::cluster_rank().rank == 0 && !parts.active();
   app::finish_cluster();
-  if (!o.with_report || !table || (is_study && code != 0)) return code;
+  // A study whose reference failed writes no table: there is nothing to draw (an older
+  // study.json in the folder is not this run's).
+  const std::filesystem::path study_table = std::filesystem::path(o.out_dir) / "study.json";
+  const bool study_drawn = !is_study || (std::filesystem::exists(study_table) &&
+                                         std::filesystem::last_write_time(study_table) >= started);
+  if (!o.with_report || !table || !study_drawn) return code;
   const int report_code = app::make_report(o.out_dir, o.quiet);
   return code != 0 ? code : report_code;
 }
@@ -343,7 +366,15 @@ int dispatch(const Commands& c, CliOptions& o) {
     return 0;
   }
   if (*c.report) return app::make_report(o.report_dir, o.quiet);
-  if (*c.compare) return app::compare_command(o.compare_a, o.compare_b, o.compare, std::cout);
+  if (*c.compare && app::is_measurement_file(o.compare_b))
+    return app::measurement_compare_command(o.compare_a, o.compare_b, o.compare_out, o.measurement,
+                                            std::cout);
+  if (*c.compare) {
+    for (const char* option : {"--from", "--lines", "--out"})
+      if (c.compare->count(option) > 0)
+        throw app::SceneError(std::string(option) + ": only with a measurement (.csv) as B");
+    return app::compare_command(o.compare_a, o.compare_b, o.compare, std::cout);
+  }
   for (const CLI::App* sub : {c.run, c.netlist, c.sweep})
     if (*sub && sub->count("--electrical") > 0 && o.electrical.empty())
       return fail(app::exit_bad_input,
