@@ -370,6 +370,7 @@ void ElasticBearing::race_contacts(const Law& law, int race, double* ball_fx, do
   const double* pvy = bb.vy().data();
   const double* pw = bb.omega().data();
   const bool inner = race == inner_race;
+  const bool damp_approach = config_.contact.normal_damping == NormalDamping::ball_approach;
   for (int b = 0; b < Z; ++b) {
     NeighbourList& list = lists_[race][b];
     const double xb = e.ball_x[b], yb = e.ball_y[b];
@@ -377,6 +378,12 @@ void ElasticBearing::race_contacts(const Law& law, int race, double* ball_fx, do
     BallRaceSums sums;
     double radial_load = 0.0;
     int count = 0;
+    // ball_approach damping (docs/model.md §2.4): the ball's approach along its ray e_r to
+    // the particle's material, the ring's rotation with the shaft taken out.
+    const double ray_ox = inner ? e.shaft_x : 0.0, ray_oy = inner ? e.shaft_y : 0.0;
+    const double ray_length = std::hypot(xb - ray_ox, yb - ray_oy);
+    const double erx = (xb - ray_ox) / ray_length, ery = (yb - ray_oy) / ray_length;
+    const double spin = inner ? e.shaft_w : 0.0;
     // kFlat: the ball has a spall; its contacts take the flattened ball's geometry
     // (ball_flat.hpp), with the contact point's lever (rx, ry) from the ball's centre.
     auto contacts = [&]<bool kFlat>() {
@@ -405,7 +412,12 @@ void ElasticBearing::race_contacts(const Law& law, int race, double* ball_fx, do
           vx = vxb + wb * ny * ball_arm - (pvx[i] - pw[i] * ny * particle_arm);
           vy = vyb - wb * nx * ball_arm - (pvy[i] + pw[i] * nx * particle_arm);
         }
-        const double vn = vx * nx + vy * ny;
+        double vn = vx * nx + vy * ny;
+        if (damp_approach) {
+          const double rel_x = vxb - pvx[i] - spin * (py[i] - ray_oy);
+          const double rel_y = vyb - pvy[i] + spin * (px[i] - ray_ox);
+          vn = (rel_x * erx + rel_y * ery) * (erx * nx + ery * ny);
+        }
         const double vt = -vx * ny + vy * nx;
         const ContactForce f = contact_force<Law, kFriction, kDamping>(
             law, r.with_ball[s], mu, delta, vn, vt, dt, list.tangential[k]);
@@ -701,7 +713,7 @@ double ElasticBearing::estimate_critical_time_step() const {
   if (k_contact > 0.0) {
     const double w_bonds = 2.0 / dt_bonds, w_contact = std::sqrt(k_contact / m_min);
     const double w = std::sqrt(w_bonds * w_bonds + w_contact * w_contact);
-    limit = std::min(limit, damped_step_limit(w, zeta * w_contact / w));
+    limit = min_step(limit, damped_step_limit(w, zeta * w_contact / w));
   }
   // A ball on all the micro-contacts it can have (as the rigid model counts them) and two
   // cage elements; a cage element between two balls.
@@ -710,15 +722,16 @@ double ElasticBearing::estimate_critical_time_step() const {
     const double delta_max = std::pow(load / std::max(1.0, k_contact), 1.0 / N);
     const double relative_radius =
         1.0 / (1.0 / elements_.ball_radius - 1.0 / geometry_.effective_outer_race_radius());
-    const double half_width = std::sqrt(2.0 * relative_radius * delta_max) + mean;
-    const int per_race = 2 * int(std::ceil(half_width / (2.0 * mean))) + 1;
+    const double per_race = micro_contacts_per_race(
+        delta_max, relative_radius, mean,
+        double(std::max(races_[0].particle.size(), races_[1].particle.size())));
     const double k_cage = tangent(elements_.ball_cage.k);
     const double k = 2 * per_race * k_contact + 2 * k_cage;
     const double w = std::sqrt(k / elements_.ball_mass);
-    limit = std::min(limit, damped_step_limit(w, 0.0));
+    limit = min_step(limit, damped_step_limit(w, 0.0));
     const double track_mass =
         elements_.cage_inertia / (elements_.pitch_radius * elements_.pitch_radius);
-    limit = std::min(limit, damped_step_limit(std::sqrt(2 * k_cage / track_mass), zeta));
+    limit = min_step(limit, damped_step_limit(std::sqrt(2 * k_cage / track_mass), zeta));
   }
   // The shaft on the bonds to the particles it carries.
   {
@@ -731,7 +744,7 @@ double ElasticBearing::estimate_critical_time_step() const {
       k += s.axial + 12.0 * s.bending / (s.length * s.length);
     }
     if (k > 0.0)
-      limit = std::min(limit, damped_step_limit(std::sqrt(k / elements_.shaft_mass), 0.0));
+      limit = min_step(limit, damped_step_limit(std::sqrt(k / elements_.shaft_mass), 0.0));
   }
   return limit;
 }
