@@ -102,16 +102,21 @@ struct DriveSettings {
   double recovery_time = 0.0;            // [s] a film holds this long after its arc
   bool inherit_charge = false;           // windows go on from the last one's end (DriveState)
 };
-// Where a drive transient ended: the time since the drive switched on and every node's
-// voltage by name (the charges it leaves), from which the next window goes on.
+// Where a drive transient ended: the time since the drive switched on, every node's voltage
+// by name (the charges it leaves), and by film capacitor the arcs still burning (their
+// sign) and the films still recovering (the time they are held for yet), from which the
+// next window goes on (docs/model.md §14.5).
 struct DriveState {
   double elapsed = 0.0;  // [s]
   std::map<std::string, double> voltages;
+  std::map<std::string, int> burning;
+  std::map<std::string, double> held_for;  // [s]
 };
 struct DriveDischarge {
   int ball = 0, race = 0;  // race as mechanics::RaceId
   double time = 0.0, duration = 0.0, voltage = 0.0, peak_current = 0.0, charge = 0.0, energy = 0.0;
   double current_density = 0.0;  // [A/m²] peak current over the Hertz contact area
+  bool continued = false;        // the last window's arc burning on from this one's start
 };
 struct DriveSignal {
   std::vector<double> time, common_mode, bearing;  // [s], [V] winding and inner ring

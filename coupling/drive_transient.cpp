@@ -90,6 +90,12 @@ DriveSignal BearingCircuit::drive_transient(const DriveSettings& drive, electric
     gap.arc_resistance = drive.arc_resistance;
     gap.extinction_current = drive.extinction_current;
     gap.recovery_time = drive.recovery_time;
+    if (from) {  // the film as the last window left it (docs/model.md §14.5)
+      if (const auto b = from->burning.find(gap.capacitor); b != from->burning.end())
+        gap.burning_at_start = b->second;
+      if (const auto h = from->held_for.find(gap.capacitor); h != from->held_for.end())
+        gap.held_until = h->second;
+    }
     out.thresholds[i] = gap.threshold_voltage;
     options.gaps.push_back(gap);
     gap_contact.push_back(i);
@@ -107,6 +113,12 @@ DriveSignal BearingCircuit::drive_transient(const DriveSettings& drive, electric
   out.end.elapsed = elapsed + options.stop_time;
   for (electrics::NodeId n = 1; n < net.node_count(); ++n)
     out.end.voltages[net.node_name(n)] = t.node_voltages.back()[n];
+  for (std::size_t k = 0; k < t.gap_end.size() && k < options.gaps.size(); ++k) {
+    const std::string& film = options.gaps[k].capacitor;
+    if (t.gap_end[k].burning != 0) out.end.burning[film] = t.gap_end[k].burning;
+    if (t.gap_end[k].held_until > options.stop_time)
+      out.end.held_for[film] = t.gap_end[k].held_until - options.stop_time;
+  }
   const electrics::NodeId winding = net.node("winding");
   const double first_breakdown =
       t.discharges.empty() ? options.stop_time : t.discharges.front().start;
@@ -146,6 +158,7 @@ DriveSignal BearingCircuit::drive_transient(const DriveSettings& drive, electric
     e.energy = d.energy;
     const double area = film_contacts_[i].hertz_area;
     e.current_density = area > 0.0 ? d.peak_current / area : 0.0;
+    e.continued = d.continued;
     out.discharges.push_back(e);
   }
   return out;

@@ -74,6 +74,11 @@ struct BreakdownGap {
   double arc_resistance = 0.1;       // [Ω] > 0
   double extinction_current = 0.01;  // [A] >= 0; V_arc + R_arc·I_ext < threshold
   double recovery_time = 0.0;        // [s] >= 0 (native only: ngspice's switches have none)
+  // Its state at t = 0 where a transient goes on from an earlier one (docs/model.md §14.5):
+  // burning with this sign (±1; 0: not), or held by a recovery begun before until
+  // held_until (> 0, native only; 0: not held).
+  int burning_at_start = 0;
+  double held_until = 0.0;  // [s]
   double extinction_voltage() const { return arc_voltage + arc_resistance * extinction_current; }
 };
 
@@ -86,6 +91,13 @@ struct Discharge {
   double peak_current = 0.0;  // [A] largest |i|
   double charge = 0.0;        // [C] ∫|i| dt
   double energy = 0.0;        // [J] ∫ v·i dt, dissipated in the arc
+  bool continued = false;     // burning from t = 0: an earlier transient's arc going on
+};
+// A gap's state at a transient's end, where the next one can go on (BreakdownGap's
+// burning_at_start and held_until).
+struct GapEnd {
+  int burning = 0;          // ±1: its arc still burns, with that sign; 0: open
+  double held_until = 0.0;  // [s] on this transient's clock: recovering until then; 0: not
 };
 
 struct TransientOptions {
@@ -105,6 +117,7 @@ struct TransientSolution {
   std::vector<std::vector<double>> node_voltages;  // [sample][NodeId], ground 0
   std::vector<bool> floating;         // per node: no path to ground even through capacitors
   std::vector<Discharge> discharges;  // through TransientOptions::gaps, in time order
+  std::vector<GapEnd> gap_end;        // per gap, at stop_time
   double voltage(std::size_t sample, NodeId node) const {
     return node_voltages.at(sample).at(node);
   }

@@ -108,7 +108,9 @@ void DischargeRecord::add_window(double t, const coupling::DriveSignal& signal,
   bvr_closed_.push_back(signal.bearing_voltage_ratio);
   bvr_measured_.push_back(signal.measured_voltage_ratio);
   critical_voltage_.push_back(signal.critical_voltage);
-  window_discharges_.push_back(std::int64_t(signal.discharges.size()));
+  window_discharges_.push_back(
+      std::int64_t(std::count_if(signal.discharges.begin(), signal.discharges.end(),
+                                 [](const coupling::DriveDischarge& d) { return !d.continued; })));
   window_from_rest_.push_back(from_rest ? 1 : 0);
   const std::size_t n = 2 * std::size_t(balls_);
   for (std::size_t i = 0; i < n; ++i) {
@@ -122,7 +124,24 @@ void DischargeRecord::add_window(double t, const coupling::DriveSignal& signal,
   bearing_voltage_.insert(bearing_voltage_.end(), signal.bearing.begin(), signal.bearing.end());
   bearing_current_.insert(bearing_current_.end(), signal.bearing_current.begin(),
                           signal.bearing_current.end());
-  for (const coupling::DriveDischarge& d : signal.discharges) events_.push_back({t, from_rest, d});
+  for (const coupling::DriveDischarge& d : signal.discharges) {
+    if (d.continued)
+      continue_discharge(d);
+    else
+      events_.push_back({t, from_rest, d});
+  }
+}
+
+void DischargeRecord::continue_discharge(const coupling::DriveDischarge& d) {
+  for (auto e = events_.rbegin(); e != events_.rend(); ++e) {
+    if (e->d.ball != d.ball || e->d.race != d.race) continue;
+    e->d.duration += d.duration;
+    e->d.charge += d.charge;
+    e->d.energy += d.energy;
+    e->d.peak_current = std::max(e->d.peak_current, d.peak_current);
+    e->d.current_density = std::max(e->d.current_density, d.current_density);
+    return;
+  }
 }
 
 void DischargeRecord::write(output::H5File& file) const {

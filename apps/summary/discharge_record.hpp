@@ -65,6 +65,9 @@ class DischargeRecord {
   double period() const { return 1.0 / settings_.inverter.switching_frequency; }
   // Whether the films held through the first switching period (its edges measure BVR).
   bool divider_held(const coupling::DriveSignal& signal) const;
+  // An arc the last window handed on burning: the rest of that window's discharge on the
+  // same film (its duration, charge and energy go on; its peak the larger), not a new one.
+  void continue_discharge(const coupling::DriveDischarge& d);
 };
 
 }  // namespace bearingsim::app

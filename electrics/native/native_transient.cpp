@@ -19,10 +19,13 @@ namespace {
 // s·v = the extinction voltage) or recovering after an arc (one root: t = the end of its
 // recovery time, where it opens, or breaks down at once if |v| is above the threshold). A burning
 // arc stamps 1/R_arc between its nodes into G and its burning voltage into b; its charge and energy
-// are integrated over IDA's internal steps by the trapezoid rule.
+// are integrated over IDA's internal steps by the trapezoid rule. A transient that goes on
+// from an earlier one starts each gap as that one left it (BreakdownGap::burning_at_start,
+// held_until): an arc still burning, or a film still recovering.
 class GapSwitching {
  public:
-  GapSwitching(const Network& network, const std::vector<BreakdownGap>& gaps, LinearDae& dae)
+  GapSwitching(const Network& network, const std::vector<BreakdownGap>& gaps,
+               std::span<const double> initial_voltages, LinearDae& dae)
       : gaps_(gaps), dae_(dae), base_conductance_(dae.conductance) {
     for (const BreakdownGap& gap : gaps) {
       const Element& c = network.element(network.element_index(gap.capacitor));
@@ -36,8 +39,15 @@ class GapSwitching {
             "electrics: breakdown gap '" + gap.capacitor +
             "' must sit on a capacitor, with threshold > 0, R_arc > 0, V_arc >= 0, I_ext >= 0, "
             "a finite recovery time >= 0 and V_arc + R_arc·I_ext below the threshold");
+      if (std::abs(gap.burning_at_start) > 1 || !(gap.held_until >= 0.0) ||
+          !std::isfinite(gap.held_until))
+        throw std::invalid_argument("electrics: breakdown gap '" + gap.capacitor +
+                                    "' starts burning with a sign of ±1 or 0 and held until a "
+                                    "finite time >= 0");
       state_.push_back({c.plus, c.minus});
+      start(state_.size() - 1, initial_voltages);
     }
+    if (burning_ > 0) restamp();
     switching_.roots = 2 * gaps.size();
     switching_.root_functions = [this](double t, std::span<const double> x, std::span<double> g) {
       roots(t, x, g);
@@ -74,6 +84,13 @@ class GapSwitching {
     return std::move(discharges_);
   }
 
+  // Per gap at the end: burning (its sign) or held until (this transient's clock).
+  std::vector<GapEnd> end_states() const {
+    std::vector<GapEnd> end;
+    for (const Gap& g : state_) end.push_back({g.sign, g.recovering ? g.held_until : 0.0});
+    return end;
+  }
+
  private:
   struct Gap {
     NodeId a, b;
@@ -89,6 +106,33 @@ class GapSwitching {
   }
   double current(std::size_t k, double v) const {
     return (v - state_[k].sign * gaps_[k].arc_voltage) / gaps_[k].arc_resistance;
+  }
+
+  // The state a gap starts in. An arc handed on burns on while s·v is above its extinction
+  // voltage (else it went out at the hand-over: recovering from t = 0 if it has a recovery
+  // time); a film handed on while recovering is held until then.
+  void start(std::size_t k, std::span<const double> initial_voltages) {
+    Gap& g = state_[k];
+    const BreakdownGap& gap = gaps_[k];
+    const auto at = [&](NodeId n) {
+      return n == kGround || initial_voltages.empty() ? 0.0 : initial_voltages[n];
+    };
+    const double v = at(g.a) - at(g.b);
+    if (gap.burning_at_start != 0 && gap.burning_at_start * v > gap.extinction_voltage()) {
+      g.sign = gap.burning_at_start;
+      g.event = Discharge{k, 0.0, 0.0, std::abs(v), 0.0, 0.0, 0.0, true};
+      g.last_t = 0.0;
+      g.last_current = current(k, v);
+      g.last_power = v * g.last_current;
+      g.event.peak_current = std::abs(g.last_current);
+      ++burning_;
+    } else if (gap.burning_at_start != 0 && gap.recovery_time > 0.0) {
+      g.recovering = true;
+      g.held_until = gap.recovery_time;
+    } else if (gap.held_until > 0.0) {
+      g.recovering = true;
+      g.held_until = gap.held_until;
+    }
   }
 
   void roots(double t, std::span<const double> x, std::span<double> g) const {
@@ -308,7 +352,7 @@ TransientSolution native_transient(const Network& network, const TransientOption
   dae_options.breakpoints = breakpoints;
   std::optional<GapSwitching> gaps;
   if (!options.gaps.empty()) {
-    gaps.emplace(network, options.gaps, dae);
+    gaps.emplace(network, options.gaps, options.initial_voltages, dae);
     dae_options.switching = &gaps->switching();
     dae.source = [&, sources = dae.source](double t, std::span<double> b) {
       sources(t, b);
@@ -324,7 +368,10 @@ TransientSolution native_transient(const Network& network, const TransientOption
   TransientSolution solution;
   solution.time = times;
   solution.floating = report.floating;
-  if (gaps) solution.discharges = gaps->finish(options.stop_time);
+  if (gaps) {
+    solution.gap_end = gaps->end_states();
+    solution.discharges = gaps->finish(options.stop_time);
+  }
   solution.node_voltages.resize(times.size());
   for (std::size_t s = 0; s < times.size(); ++s) {
     solution.node_voltages[s].assign(n, 0.0);

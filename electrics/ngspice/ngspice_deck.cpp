@@ -128,7 +128,7 @@ constexpr double kSwitchOffOhms = 1e15;
 void add_breakdown_gaps(Deck& deck, const Network& network, const std::vector<BreakdownGap>& gaps) {
   for (std::size_t k = 0; k < gaps.size(); ++k) {
     const BreakdownGap& gap = gaps[k];
-    if (gap.recovery_time != 0.0)
+    if (gap.recovery_time != 0.0 || gap.held_until != 0.0)
       throw std::invalid_argument(
           "electrics: ngspice's switches have no recovery time (breakdown "
           "gap '" +
@@ -145,10 +145,13 @@ void add_breakdown_gaps(Deck& deck, const Network& network, const std::vector<Br
                                " vh=" + spice_number(0.5 * (on - off)) +
                                " ron=" + spice_number(gap.arc_resistance) +
                                " roff=" + spice_number(kSwitchOffOhms) + ")");
-    for (const auto& [polarity, from, to] : {std::tuple{"p", a, b}, std::tuple{"n", b, a}}) {
+    // An arc handed on burning (burning_at_start): its polarity's switch starts on, which
+    // its hysteresis keeps while the voltage is above the extinction voltage.
+    for (const auto& [polarity, from, to, sign] :
+         {std::tuple{"p", a, b, 1}, std::tuple{"n", b, a, -1}}) {
       const std::string inner = id + polarity;
       deck.extra_cards.push_back("s_" + inner + " " + from + " " + inner + " " + from + " " + to +
-                                 " sw_" + id);
+                                 " sw_" + id + (gap.burning_at_start == sign ? " on" : ""));
       deck.extra_cards.push_back("v_" + inner + " " + inner + " " + to + " dc " +
                                  spice_number(gap.arc_voltage));
     }
@@ -164,7 +167,7 @@ void add_breakdown_gaps(Deck& deck, const Network& network, const std::vector<Br
 std::vector<Discharge> gap_discharges(const Network& network, const Deck& deck,
                                       const std::map<std::string, std::vector<double>>& raw,
                                       const std::vector<BreakdownGap>& gaps,
-                                      const std::string& backend) {
+                                      const std::string& backend, std::vector<GapEnd>* end) {
   auto series = [&](const std::string& name) -> const std::vector<double>& {
     auto found = raw.find(name);
     if (found == raw.end()) throw BackendError(backend, "ngspice returned no vector " + name);
@@ -193,6 +196,15 @@ std::vector<Discharge> gap_discharges(const Network& network, const Deck& deck,
       if (on && !burning) {
         const double before = j > 0 ? a[j - 1] - b[j - 1] : 0.0;
         burning = Discharge{k, time[j], time[j], std::abs(before), std::abs(i), 0.0, 0.0};
+        // Burning from ngspice's first point on: the arc handed on (its switch started on),
+        // from t = 0 to that first step (a rectangle: ngspice writes no point at t = 0).
+        burning->continued = j == 0 && gaps[k].burning_at_start != 0;
+        if (burning->continued) {
+          burning->start = 0.0;
+          burning->voltage = std::abs(v);
+          burning->charge = std::abs(i) * time[0];
+          burning->energy = v * i * time[0];
+        }
         // The step into time[j] was taken with the switch on: its first trapezoid starts
         // from the arc's current at the voltage before it.
         if (j > 0) {
@@ -213,6 +225,7 @@ std::vector<Discharge> gap_discharges(const Network& network, const Deck& deck,
       last_i = i;
       last_p = v * i;
     }
+    if (end) end->push_back({burning ? (a.back() - b.back() >= 0.0 ? 1 : -1) : 0, 0.0});
     if (burning) {
       burning->end = time.back();
       found.push_back(*burning);
@@ -292,7 +305,8 @@ TransientSolution transient_solution(const Network& network, const Deck& deck,
     for (double v : values)
       if (!std::isfinite(v)) throw BackendError(backend, "ngspice returned a non-finite " + name);
   if (!options.gaps.empty())
-    solution.discharges = gap_discharges(network, deck, raw, options.gaps, backend);
+    solution.discharges =
+        gap_discharges(network, deck, raw, options.gaps, backend, &solution.gap_end);
   std::map<std::string, double> at_zero;
   for (NodeId node = 1; node < options.initial_voltages.size(); ++node)
     at_zero["v(" + deck.names.nodes[node] + ")"] = options.initial_voltages[node];

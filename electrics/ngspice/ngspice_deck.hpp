@@ -38,7 +38,8 @@ void add_breakdown_gaps(Deck& deck, const Network& network, const std::vector<Br
 std::vector<Discharge> gap_discharges(const Network& network, const Deck& deck,
                                       const std::map<std::string, std::vector<double>>& raw,
                                       const std::vector<BreakdownGap>& gaps,
-                                      const std::string& backend);
+                                      const std::string& backend,
+                                      std::vector<GapEnd>* end = nullptr);
 // "tran step stop 0 step/50 uic": from rest, ngspice stepping at most step/50.
 std::string transient_command(const TransientOptions& options);
 // The solution from a transient's vectors ("time", "v(node)", "i(source)" on ngspice's own

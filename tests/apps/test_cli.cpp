@@ -219,6 +219,24 @@ TEST(Cli, NetlistPastWhereTheRunStoppedIsRefused) {
   EXPECT_FALSE(fs::exists(out / "bearing.cir"));
 }
 
+// A run that fails before --at (the watchdog's path: any status but complete; here CVODE
+// refusing tolerances below what doubles resolve) writes no netlist, removes one that was
+// there, and ends with the run's exit code and one line.
+TEST(Cli, NetlistOfARunThatFailsBeforeAtIsRefused) {
+  const fs::path out = fresh_dir("netlist_failed");
+  fs::create_directories(out);
+  std::ofstream(out / "bearing.cir") << "an older netlist\n";
+  const CliResult r = cli("netlist --at 1e-5 --out " + (out / "bearing.cir").string() +
+                          " --quiet --set rings.particles=3000 --set time.dt=2e-8"
+                          " --set time.integrator=cvode --set time.cvode_rtol=1e-300"
+                          " --set time.cvode_atol=1e-300");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("netlist: no netlist for --at"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "bearing.cir"));
+  fs::remove_all(out);
+}
+
 // Snapshots past a duration shortened with --set are dropped without a word (the user chose
 // the duration, not the scene's list); a list given with --set past the end is said so.
 TEST(Cli, SnapshotWarningsOnlyForSnapshotsTheUserSet) {

@@ -14,6 +14,7 @@
 #include <map>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli_helpers.hpp"
@@ -334,6 +335,45 @@ TEST(InverterScene, WindowsGoOnFromTheLastOnesChargeAndFilmsRecover) {
   EXPECT_LT(s["count"].get<int>(), q["count"].get<int>());
   std::printf("recovery 0: %d discharges; 50 us: %d\n", q["count"].get<int>(),
               s["count"].get<int>());
+  // Going on with a recovery time: a film held at a window's end is held on in the next
+  // (DriveState::held_for), so no film breaks down before its recovery ends, across windows
+  // as within them.
+  const fs::path chained = fresh_dir("inverter_recovery_chained");
+  r = cli(reduced + "--set lubrication.recovery_time=5e-5 --set drive.inherit_charge=true --out " +
+          chained.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  {
+    const auto f = bearingsim::output::H5File::open_read_only(chained / "results.h5");
+    const std::string g = "/observables/discharges/";
+    const auto run_time = f.read_double_dataset(g + "run_time").values;
+    const auto duration = f.read_double_dataset(g + "duration").values;
+    const auto ball = f.read_int64_dataset(g + "ball").values;
+    const auto race = f.read_int64_dataset(g + "race").values;
+    const auto windows = f.read_double_dataset("/observables/drive/window_time").values;
+    ASSERT_EQ(windows.size(), 2u);
+    const double window_end = windows[0] + 2e-4, recovery = 5e-5;  // two periods of 10 kHz
+    std::map<std::pair<std::int64_t, std::int64_t>, double> last_end;
+    int held_across = 0;
+    for (std::size_t k = 0; k < run_time.size(); ++k) {
+      const auto film = std::pair{ball[k], race[k]};
+      if (const auto e = last_end.find(film); e != last_end.end()) {
+        // The drive's time runs on: window 2's t = 0 is window 1's end.
+        const double start =
+            run_time[k] < windows[1] ? run_time[k] : window_end + run_time[k] - windows[1];
+        EXPECT_GE(start, e->second + recovery - 1e-12) << k;
+        if (run_time[k] >= windows[1] && e->second < window_end &&
+            e->second + recovery > window_end)
+          ++held_across;
+      }
+      const double end = run_time[k] < windows[1]
+                             ? run_time[k] + duration[k]
+                             : window_end + run_time[k] - windows[1] + duration[k];
+      last_end[film] = end;
+    }
+    EXPECT_GT(held_across, 0);  // some film was held over the hand-over
+    std::printf("chained recovery: %zu discharges, %d films held across the windows' hand-over\n",
+                run_time.size(), held_across);
+  }
   const fs::path refused = fresh_dir("inverter_recovery_ngspice");
   r = cli(reduced + "--set lubrication.recovery_time=5e-5 --electrical ngspice --out " +
           refused.string());
@@ -341,5 +381,5 @@ TEST(InverterScene, WindowsGoOnFromTheLastOnesChargeAndFilmsRecover) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("lubrication.recovery_time"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(refused / "summary.json"));
-  for (const fs::path& f : {out, quick, slow, refused}) fs::remove_all(f);
+  for (const fs::path& f : {out, quick, slow, chained, refused}) fs::remove_all(f);
 }

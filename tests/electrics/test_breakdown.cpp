@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "electrics/backend.hpp"
 
@@ -111,6 +112,114 @@ TEST(Breakdown, GapsThatCannotWorkAreRefused) {
   options.gaps = {bad};
   EXPECT_THROW(make_backend("native")->solve_transient(contact.network(1e-6), options),
                std::invalid_argument);
+}
+
+// A film handed on by an earlier transient (docs/model.md §14.5): C = 1 nF at v0 = 6 V,
+// below its 8 V threshold, with an arc of V_arc = 0.5 V and R_arc = 1 kΩ going out below
+// I_ext = 1 mA. Burning on from t = 0, v − V_arc = (v0 − V_arc)·e^(−t/τ), τ = R_arc·C = 1 µs,
+// until v = V_ext = V_arc + R_arc·I_ext: at t_ext = τ·ln((v0 − V_arc)/(V_ext − V_arc)),
+// having passed C·(v0 − V_ext) and taken ½C(v0² − V_ext²) out of the film (∫v·i dt, the arc
+// voltage's share included); open, the film holds v0. Cut at 1 µs, the transient hands the
+// arc on still burning, and the next one, from v(1 µs), ends it at t_ext − 1 µs.
+namespace {
+struct HandedOnFilm {
+  double C = 1e-9, v0 = 6.0, threshold = 8.0, arc = 0.5, R_arc = 1e3, I_ext = 1e-3;
+  double tau() const { return R_arc * C; }
+  double extinction() const { return arc + R_arc * I_ext; }
+  double t_ext() const { return tau() * std::log((v0 - arc) / (extinction() - arc)); }
+  Network network() const {
+    Network net;
+    net.add_capacitor("Cfilm", "film", "0", C, "a film");
+    net.add_resistor("Rleak", "film", "0", 1e12);  // τ = 1000 s: nothing in microseconds
+    return net;
+  }
+  TransientOptions options(double stop, double v_start, int burning) const {
+    TransientOptions o{.stop_time = stop, .step = 1e-8};
+    BreakdownGap g;
+    g.capacitor = "Cfilm";
+    g.threshold_voltage = threshold;
+    g.arc_voltage = arc;
+    g.arc_resistance = R_arc;
+    g.extinction_current = I_ext;
+    g.burning_at_start = burning;
+    o.gaps = {g};
+    o.initial_voltages = {0.0, v_start};  // ground, film
+    return o;
+  }
+};
+}  // namespace
+
+TEST(Breakdown, AnArcHandedOnBurnsOnUntilItsCurrentFallsBelowExtinction) {
+  const HandedOnFilm f;
+  const Network net = f.network();
+  for (const std::string backend : {"native", "ngspice"}) {
+    SCOPED_TRACE(backend);
+    const double tol = backend == "native" ? 1e-9 : f.options(1, 0, 0).step;
+    // Open: the film holds its charge below the threshold.
+    const TransientSolution held =
+        make_backend(backend)->solve_transient(net, f.options(4e-6, f.v0, 0));
+    EXPECT_TRUE(held.discharges.empty());
+    EXPECT_NEAR(held.node_voltages.back()[1], f.v0, 1e-5 * f.v0);
+    // Burning on from t = 0.
+    const TransientSolution on =
+        make_backend(backend)->solve_transient(net, f.options(4e-6, f.v0, 1));
+    ASSERT_EQ(on.discharges.size(), 1u);
+    const Discharge& d = on.discharges[0];
+    EXPECT_TRUE(d.continued);
+    EXPECT_EQ(d.start, 0.0);
+    EXPECT_NEAR(d.end, f.t_ext(), tol);
+    EXPECT_NEAR(d.charge, f.C * (f.v0 - f.extinction()), 0.01 * f.C * (f.v0 - f.extinction()));
+    const double energy = 0.5 * f.C * (f.v0 * f.v0 - f.extinction() * f.extinction());
+    EXPECT_NEAR(d.energy, energy, 0.01 * energy);
+    EXPECT_NEAR(on.node_voltages.back()[1], f.extinction(), 1e-3 * f.extinction());
+    ASSERT_EQ(on.gap_end.size(), 1u);
+    EXPECT_EQ(on.gap_end[0].burning, 0);
+    // Cut at 1 µs while it burns, then handed on.
+    const double cut = 1e-6;
+    const TransientSolution first =
+        make_backend(backend)->solve_transient(net, f.options(cut, f.v0, 1));
+    ASSERT_EQ(first.gap_end.size(), 1u);
+    EXPECT_EQ(first.gap_end[0].burning, 1);
+    ASSERT_EQ(first.discharges.size(), 1u);
+    EXPECT_EQ(first.discharges[0].end, cut);
+    const double v_cut = first.node_voltages.back()[1];
+    EXPECT_NEAR(v_cut, f.arc + (f.v0 - f.arc) * std::exp(-cut / f.tau()), 1e-4 * v_cut);
+    const TransientSolution second =
+        make_backend(backend)->solve_transient(net, f.options(3e-6, v_cut, 1));
+    ASSERT_EQ(second.discharges.size(), 1u);
+    EXPECT_TRUE(second.discharges[0].continued);
+    EXPECT_NEAR(second.discharges[0].end, f.t_ext() - cut, tol);
+    EXPECT_NEAR(first.discharges[0].charge + second.discharges[0].charge,
+                f.C * (f.v0 - f.extinction()), 0.01 * f.C * (f.v0 - f.extinction()));
+    std::printf("%s: handed-on arc out at %.6g s (closed form %.6g s)\n", backend.c_str(), d.end,
+                f.t_ext());
+  }
+}
+
+// A film handed on while recovering (native: ngspice's switches have no such state) is held
+// whatever its voltage until then: at 10 V above its 8 V threshold it breaks down exactly
+// when the hold ends, at 10 V, and its own recovery after the arc is handed on to the next
+// transient as held_until = end + t_rec.
+TEST(Breakdown, AFilmHandedOnRecoveringIsHeldUntilItsRecoveryEnds) {
+  const HandedOnFilm f;
+  const Network net = f.network();
+  TransientOptions o = f.options(6e-6, 10.0, 0);
+  o.gaps[0].held_until = 2e-6;
+  o.gaps[0].recovery_time = 5e-6;
+  const TransientSolution s = make_backend("native")->solve_transient(net, o);
+  ASSERT_EQ(s.discharges.size(), 1u);
+  const Discharge& d = s.discharges[0];
+  EXPECT_FALSE(d.continued);
+  EXPECT_NEAR(d.start, 2e-6, 1e-12);
+  EXPECT_NEAR(d.voltage, 10.0, 1e-6);
+  const double arc = f.tau() * std::log((10.0 - f.arc) / (f.extinction() - f.arc));
+  EXPECT_NEAR(d.end - d.start, arc, 1e-9);
+  ASSERT_EQ(s.gap_end.size(), 1u);
+  EXPECT_EQ(s.gap_end[0].burning, 0);
+  EXPECT_NEAR(s.gap_end[0].held_until, d.end + 5e-6, 1e-12);
+  o.gaps[0].held_until = 2e-6;
+  o.gaps[0].recovery_time = 0.0;
+  EXPECT_THROW(make_backend("ngspice")->solve_transient(net, o), std::invalid_argument);
 }
 
 }  // namespace bearingsim::electrics
