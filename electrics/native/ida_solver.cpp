@@ -245,6 +245,9 @@ std::vector<std::vector<double>> integrate_switched(Ida& ida, std::span<const do
       if (at_root) {
         ida.roots_found(found);
         if (switching.on_root(t, x, found)) restart(k);
+        // A root on the report time itself (a recovery ending there): reported, and no
+        // solve of zero length from it.
+        if (t >= times[k]) break;
         continue;
       }
       // A source's corner is a kink in the solution's slope: the multistep history across it
