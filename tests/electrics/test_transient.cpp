@@ -149,21 +149,32 @@ TEST(Transient, NetlistCarriesWaveformsAndCapacitors) {
 
 }  // namespace bearingsim::electrics
 
+namespace {
+
+// The ramp source V(t) = k·t on node 1, R from 1 to 2, C from 2 to ground; unknowns
+// (v1, v2, i) with i the source's current into node 1.
+bearingsim::electrics::LinearDae ramped_rc(double R, double C, double k) {
+  bearingsim::electrics::LinearDae dae;
+  dae.size = 3;
+  dae.capacitance = {0, 0, 0, 0, C, 0, 0, 0, 0};
+  dae.conductance = {1 / R, -1 / R, 1, -1 / R, 1 / R, 0, 1, 0, 0};
+  dae.source = [k](double time, std::span<double> b) {
+    b[0] = 0.0;
+    b[1] = 0.0;
+    b[2] = k * time;
+  };
+  return dae;
+}
+
+}  // namespace
+
 // The direct consistent start (where IDACalcIC's Newton iteration does not converge): a
 // ramp source V(t) = k·t on node 1, R from 1 to 2, C from 2 to ground, unknowns (v1, v2, i)
 // with i the source's current into node 1. With v2 = v0 held at t, the consistent values are
 // v1 = k·t, i = −(k·t − v0)/R and v2' = (k·t − v0)/(R·C) (Ohm's law and the capacitor's).
 TEST(Transient, ConsistentValuesOfARampedRcByOneDirectSolve) {
   const double R = 1e3, C = 1e-9, k = 1e6, t = 2e-6, v0 = 0.5;
-  bearingsim::electrics::LinearDae dae;
-  dae.size = 3;
-  dae.capacitance = {0, 0, 0, 0, C, 0, 0, 0, 0};
-  dae.conductance = {1 / R, -1 / R, 1, -1 / R, 1 / R, 0, 1, 0, 0};
-  dae.source = [&](double time, std::span<double> b) {
-    b[0] = 0.0;
-    b[1] = 0.0;
-    b[2] = k * time;
-  };
+  bearingsim::electrics::LinearDae dae = ramped_rc(R, C, k);
   std::vector<double> x = {0.0, v0, 0.0}, slope = {k, 0.0, 0.0};
   ASSERT_TRUE(bearingsim::electrics::consistent_values(dae, t, {false, true, false}, x, slope));
   EXPECT_NEAR(x[0], k * t, 1e-12);
@@ -184,15 +195,7 @@ TEST(Transient, ConsistentValuesOfARampedRcByOneDirectSolve) {
 // consistent values are the closed form's all the same.
 TEST(Transient, ConsistentValuesWhereSiemensAndFaradsDifferByNineteenDecades) {
   const double R = 1e-4, C = 1e-15, k = 1e6, t = 2e-6, v0 = 0.5;
-  bearingsim::electrics::LinearDae dae;
-  dae.size = 3;
-  dae.capacitance = {0, 0, 0, 0, C, 0, 0, 0, 0};
-  dae.conductance = {1 / R, -1 / R, 1, -1 / R, 1 / R, 0, 1, 0, 0};
-  dae.source = [&](double time, std::span<double> b) {
-    b[0] = 0.0;
-    b[1] = 0.0;
-    b[2] = k * time;
-  };
+  bearingsim::electrics::LinearDae dae = ramped_rc(R, C, k);
   std::vector<double> x = {0.0, v0, 0.0}, slope = {k, 0.0, 0.0};
   ASSERT_TRUE(bearingsim::electrics::consistent_values(dae, t, {false, true, false}, x, slope));
   EXPECT_NEAR(x[0], k * t, 1e-12);
