@@ -380,9 +380,7 @@ void ElasticBearing::race_contacts(const Law& law, int race, double* ball_fx, do
     int count = 0;
     // ball_approach damping (docs/model.md §2.4): the ball's approach along its ray e_r to
     // the particle's material, the ring's rotation with the shaft taken out.
-    const double ray_ox = inner ? e.shaft_x : 0.0, ray_oy = inner ? e.shaft_y : 0.0;
-    const double ray_length = std::hypot(xb - ray_ox, yb - ray_oy);
-    const double erx = (xb - ray_ox) / ray_length, ery = (yb - ray_oy) / ray_length;
+    const auto [ray_ox, ray_oy, erx, ery] = e.ball_ray(b, inner);
     const double spin = inner ? e.shaft_w : 0.0;
     // kFlat: the ball has a spall; its contacts take the flattened ball's geometry
     // (ball_flat.hpp), with the contact point's lever (rx, ry) from the ball's centre.

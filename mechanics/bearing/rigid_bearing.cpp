@@ -138,9 +138,7 @@ void RigidBearing::forces(const Law& law) {
       // With ball_approach damping (docs/model.md §2.4) every contact's damper takes the
       // ball's approach to the race along its ray, (v_ball − v_race)·e_r, projected on its
       // normal: e_r·n · approach. The race's rotation is perpendicular to e_r.
-      const double ray_ox = inner ? e.shaft_x : 0.0, ray_oy = inner ? e.shaft_y : 0.0;
-      const double ray_length = std::hypot(xb - ray_ox, yb - ray_oy);
-      const double erx = (xb - ray_ox) / ray_length, ery = (yb - ray_oy) / ray_length;
+      const auto [ray_ox, ray_oy, erx, ery] = e.ball_ray(b, inner);
       const double approach =
           (vxb - (inner ? e.shaft_vx : 0.0)) * erx + (vyb - (inner ? e.shaft_vy : 0.0)) * ery;
       // kFlat: the ball has a spall; its contacts take the flattened ball's geometry

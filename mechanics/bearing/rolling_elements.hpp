@@ -168,6 +168,18 @@ struct RollingElements {
                                 : ball_radius + radius - std::hypot(ball_x[b] - px, ball_y[b] - py);
   }
 
+  // Ball b's ray from the race body's centre (the shaft's for the inner race, the origin for
+  // the outer) as ball_approach damping uses it (docs/model.md §2.4): the origin and the
+  // unit vector e_r towards the ball.
+  struct BallRay {
+    double ox, oy, erx, ery;
+  };
+  BallRay ball_ray(int b, bool inner) const {
+    const double ox = inner ? shaft_x : 0.0, oy = inner ? shaft_y : 0.0;
+    const double length = std::hypot(ball_x[b] - ox, ball_y[b] - oy);
+    return {ox, oy, (ball_x[b] - ox) / length, (ball_y[b] - oy) / length};
+  }
+
   // The watchdog: empty when all is well, else a description naming the element. A ball
   // may sink into a race by three mean particle radii (half the race layer searched).
   std::string check(const BearingGeometry& geometry, double mean_particle_radius) const;
