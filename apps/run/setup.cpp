@@ -82,10 +82,6 @@ void read_drive(const Scene& scene, ElectricalPlan& el) {
   d.harmful_current_density = scene.number("lubrication.harmful_current_density");
   d.recovery_time = scene.number("lubrication.recovery_time");
   d.inherit_charge = scene.boolean("drive.inherit_charge");
-  if (d.recovery_time > 0.0 && el.backend.rfind("ngspice", 0) == 0)
-    throw SceneError(
-        "lubrication.recovery_time: ngspice's switches have no recovery time; use "
-        "electrical.backend = \"native\" (or recovery_time = 0)");
   // The arc must go out below any threshold it could strike at: with a floor, every
   // threshold is at least the floor (a film's own E_bd·h_min is checked by the solver).
   const double extinction = d.arc_voltage + d.arc_resistance * d.extinction_current;

@@ -799,8 +799,8 @@ std::vector<KeySpec> lubrication_breakdown_keys() {
        "s",
        "With drive.model = inverter: after an arc goes out its film holds, whatever its "
        "voltage, for this long before it can break down again (the dielectric recovering; 0: at "
-       "once, so the discharge rate is an upper bound). 0 to 1e-3 s; the native backend only "
-       "(docs/model.md §14.3).",
+       "once, so the discharge rate is an upper bound). 0 to 1e-3 s; in ngspice through its "
+       "executable (XSPICE parts, docs/model.md §14.3).",
        {},
        in_closed(0.0, 1e-3)},
       {"lubrication.harmful_current_density",

@@ -119,20 +119,32 @@ class GapSwitching {
     };
     const double v = at(g.a) - at(g.b);
     if (gap.burning_at_start != 0 && gap.burning_at_start * v > gap.extinction_voltage()) {
-      g.sign = gap.burning_at_start;
-      g.event = Discharge{k, 0.0, 0.0, std::abs(v), 0.0, 0.0, 0.0, true};
-      g.last_t = 0.0;
-      g.last_current = current(k, v);
-      g.last_power = v * g.last_current;
-      g.event.peak_current = std::abs(g.last_current);
-      ++burning_;
+      strike(k, 0.0, v, gap.burning_at_start, true);
     } else if (gap.burning_at_start != 0 && gap.recovery_time > 0.0) {
       g.recovering = true;
       g.held_until = gap.recovery_time;
     } else if (gap.held_until > 0.0) {
       g.recovering = true;
       g.held_until = gap.held_until;
+    } else if (std::abs(v) >= gap.threshold_voltage) {
+      // Open and already at or above its threshold (a thinner film than the one that left
+      // this charge): its root functions start past zero and would never cross, so it
+      // breaks down at t = 0 itself, a new discharge.
+      strike(k, 0.0, v, v >= 0.0 ? 1 : -1, false);
     }
+  }
+
+  // An arc strikes (or, `continued`, burns on from an earlier transient) at t with v across
+  // the gap.
+  void strike(std::size_t k, double t, double v, int sign, bool continued) {
+    Gap& g = state_[k];
+    g.sign = sign;
+    g.event = Discharge{k, t, t, std::abs(v), 0.0, 0.0, 0.0, continued};
+    g.last_t = t;
+    g.last_current = current(k, v);
+    g.last_power = v * g.last_current;
+    g.event.peak_current = std::abs(g.last_current);
+    ++burning_;
   }
 
   void roots(double t, std::span<const double> x, std::span<double> g) const {
@@ -180,13 +192,7 @@ class GapSwitching {
         if (std::abs(v) < gaps_[k].threshold_voltage) continue;
       }
       if (g.sign == 0) {
-        g.sign = v >= 0.0 ? 1 : -1;
-        g.event = Discharge{k, t, t, std::abs(v), 0.0, 0.0, 0.0};
-        g.last_t = t;
-        g.last_current = current(k, v);
-        g.last_power = v * g.last_current;
-        g.event.peak_current = std::abs(g.last_current);
-        ++burning_;
+        strike(k, t, v, v >= 0.0 ? 1 : -1, false);
       } else {
         accumulate(t, x);
         g.event.end = t;

@@ -32,13 +32,14 @@ Deck make_deck(const Network& network, Analysis analysis);
 // gaps' switchings (make_transient_deck).
 inline constexpr double kGapRelativeTolerance = 1e-6;
 Deck make_transient_deck(const Network& network, const TransientOptions& options);
+// Some gap has a recovery time: its deck holds XSPICE parts (add_breakdown_gaps).
+bool has_recovery(const TransientOptions& options);
 // The breakdown gaps as switch cards (in make_transient_deck), and the discharges read back
 // from the arcs' currents on ngspice's own time points (in transient_solution).
-void add_breakdown_gaps(Deck& deck, const Network& network, const std::vector<BreakdownGap>& gaps);
+void add_breakdown_gaps(Deck& deck, const Network& network, const TransientOptions& options);
 std::vector<Discharge> gap_discharges(const Network& network, const Deck& deck,
                                       const std::map<std::string, std::vector<double>>& raw,
-                                      const std::vector<BreakdownGap>& gaps,
-                                      const std::string& backend,
+                                      const TransientOptions& options, const std::string& backend,
                                       std::vector<GapEnd>* end = nullptr);
 // "tran step stop 0 step/50 uic": from rest, ngspice stepping at most step/50.
 std::string transient_command(const TransientOptions& options);

@@ -12,6 +12,10 @@
 
 namespace bearingsim::electrics {
 
+namespace detail {
+std::unique_ptr<Backend> make_ngspice_batch_backend();
+}
+
 namespace {
 
 using ngspice_detail::Deck;
@@ -134,6 +138,14 @@ class NgspiceSharedBackend final : public Backend {
   // `tran ... uic` on a circuit loaded for this solve only (a transient is not per sample).
   TransientSolution solve_transient(const Network& network,
                                     const TransientOptions& options) override {
+    // A recovery time takes XSPICE's event-driven parts (add_hold in ngspice_deck.cpp),
+    // whose events the library in-process misses at times (the first arc of the ramp in
+    // Breakdown.AFilmThatRecoversSlowly...: the arc in the vectors, no event from it),
+    // while `ngspice -b` takes every one: such a deck runs there (docs/model.md §14.3).
+    if (ngspice_detail::has_recovery(options)) {
+      if (!batch_) batch_ = detail::make_ngspice_batch_backend();
+      return batch_->solve_transient(network, options);
+    }
     const Deck deck = ngspice_detail::make_transient_deck(network, options);
     NgspiceSession& session = NgspiceSession::instance();
     const auto lock = session.lock();
@@ -148,6 +160,9 @@ class NgspiceSharedBackend final : public Backend {
       throw;
     }
   }
+
+ private:
+  std::unique_ptr<Backend> batch_;
 };
 
 }  // namespace

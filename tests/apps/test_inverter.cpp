@@ -302,7 +302,7 @@ TEST(InverterScene, AShortedBearingRunsEveryWindowInBothBackends) {
 // drive.inherit_charge: each window after the first goes on from the last one's end — the
 // bearing's voltage at its start is the voltage the last window left (the rotor's charge),
 // the first window alone starts from rest. lubrication.recovery_time: fewer discharges (a
-// film recovers before it can break down again), and refused with ngspice (no such state).
+// film recovers before it can break down again), the same in ngspice as in native.
 TEST(InverterScene, WindowsGoOnFromTheLastOnesChargeAndFilmsRecover) {
   const std::string reduced =
       "run --quiet " + kInverter +
@@ -337,49 +337,65 @@ TEST(InverterScene, WindowsGoOnFromTheLastOnesChargeAndFilmsRecover) {
               s["count"].get<int>());
   // Going on with a recovery time: a film held at a window's end is held on in the next
   // (DriveState::held_for), so no film breaks down before its recovery ends, across windows
-  // as within them.
-  const fs::path chained = fresh_dir("inverter_recovery_chained");
-  r = cli(reduced + "--set lubrication.recovery_time=5e-5 --set drive.inherit_charge=true --out " +
-          chained.string());
-  ASSERT_EQ(r.code, 0) << r.err;
-  {
-    const auto f = bearingsim::output::H5File::open_read_only(chained / "results.h5");
+  // as within them; in ngspice too (the hold handed on a PWL step, the recovery XSPICE's
+  // delayed buffer), with the same discharges at the same times within one report step.
+  struct Chain {
+    std::vector<double> time;
+    std::vector<std::int64_t> ball, race;
+  };
+  const auto chained_run = [&](const std::string& backend, const fs::path& folder) {
+    const CliResult run =
+        cli(reduced +
+            "--set lubrication.recovery_time=5e-5 --set drive.inherit_charge=true "
+            "--electrical " +
+            backend + " --out " + folder.string());
+    EXPECT_EQ(run.code, 0) << run.err;
+    std::ifstream summary(folder / "summary.json");
+    EXPECT_EQ(json::parse(summary)["discharges"]["errors"], 0) << backend;
+    const auto f = bearingsim::output::H5File::open_read_only(folder / "results.h5");
     const std::string g = "/observables/discharges/";
     const auto run_time = f.read_double_dataset(g + "run_time").values;
     const auto duration = f.read_double_dataset(g + "duration").values;
-    const auto ball = f.read_int64_dataset(g + "ball").values;
-    const auto race = f.read_int64_dataset(g + "race").values;
+    Chain chain{f.read_double_dataset(g + "time").values, f.read_int64_dataset(g + "ball").values,
+                f.read_int64_dataset(g + "race").values};
     const auto windows = f.read_double_dataset("/observables/drive/window_time").values;
-    ASSERT_EQ(windows.size(), 2u);
+    EXPECT_EQ(windows.size(), 2u);
+    if (windows.size() != 2u) return chain;
     const double window_end = windows[0] + 2e-4, recovery = 5e-5;  // two periods of 10 kHz
     std::map<std::pair<std::int64_t, std::int64_t>, double> last_end;
     int held_across = 0;
     for (std::size_t k = 0; k < run_time.size(); ++k) {
-      const auto film = std::pair{ball[k], race[k]};
+      const auto film = std::pair{chain.ball[k], chain.race[k]};
+      // The drive's time runs on: window 2's t = 0 is window 1's end.
+      const double start =
+          run_time[k] < windows[1] ? run_time[k] : window_end + run_time[k] - windows[1];
       if (const auto e = last_end.find(film); e != last_end.end()) {
-        // The drive's time runs on: window 2's t = 0 is window 1's end.
-        const double start =
-            run_time[k] < windows[1] ? run_time[k] : window_end + run_time[k] - windows[1];
-        EXPECT_GE(start, e->second + recovery - 1e-12) << k;
+        EXPECT_GE(start, e->second + recovery - 1e-12) << backend << k;
         if (run_time[k] >= windows[1] && e->second < window_end &&
             e->second + recovery > window_end)
           ++held_across;
       }
-      const double end = run_time[k] < windows[1]
-                             ? run_time[k] + duration[k]
-                             : window_end + run_time[k] - windows[1] + duration[k];
-      last_end[film] = end;
+      last_end[film] = start + duration[k];
     }
-    EXPECT_GT(held_across, 0);  // some film was held over the hand-over
-    std::printf("chained recovery: %zu discharges, %d films held across the windows' hand-over\n",
-                run_time.size(), held_across);
+    EXPECT_GT(held_across, 0) << backend;  // some film was held over the hand-over
+    std::printf("%s chained recovery: %zu discharges, %d films held across the hand-over\n",
+                backend.c_str(), run_time.size(), held_across);
+    return chain;
+  };
+  const fs::path chained = fresh_dir("inverter_recovery_chained"),
+                 chained_spice = fresh_dir("inverter_recovery_ngspice");
+  const Chain native = chained_run("native", chained);
+  const Chain spice = chained_run("ngspice", chained_spice);
+  ASSERT_EQ(spice.time.size(), native.time.size());
+  const double step = 1e-4 / 200;  // a period over points_per_period
+  double worst = 0.0;
+  for (std::size_t k = 0; k < native.time.size(); ++k) {
+    EXPECT_EQ(spice.ball[k], native.ball[k]) << k;
+    EXPECT_EQ(spice.race[k], native.race[k]) << k;
+    EXPECT_NEAR(spice.time[k], native.time[k], step) << k;
+    worst = std::max(worst, std::abs(spice.time[k] - native.time[k]));
   }
-  const fs::path refused = fresh_dir("inverter_recovery_ngspice");
-  r = cli(reduced + "--set lubrication.recovery_time=5e-5 --electrical ngspice --out " +
-          refused.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find("lubrication.recovery_time"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(refused / "summary.json"));
-  for (const fs::path& f : {out, quick, slow, chained, refused}) fs::remove_all(f);
+  std::printf("chained recovery, ngspice vs native: %zu discharges, times within %.3g s\n",
+              native.time.size(), worst);
+  for (const fs::path& f : {out, quick, slow, chained, chained_spice}) fs::remove_all(f);
 }

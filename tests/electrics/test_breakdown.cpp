@@ -196,30 +196,82 @@ TEST(Breakdown, AnArcHandedOnBurnsOnUntilItsCurrentFallsBelowExtinction) {
   }
 }
 
-// A film handed on while recovering (native: ngspice's switches have no such state) is held
-// whatever its voltage until then: at 10 V above its 8 V threshold it breaks down exactly
-// when the hold ends, at 10 V, and its own recovery after the arc is handed on to the next
-// transient as held_until = end + t_rec.
+// A film handed on while recovering is held whatever its voltage until then: at 10 V above
+// its 8 V threshold it breaks down exactly when the hold ends, at 10 V, and its own recovery
+// after the arc is handed on to the next transient as held_until = end + t_rec. ngspice
+// (the hold a PWL step that ends on a breakpoint, the recovery XSPICE's delayed buffer):
+// the same times within one report step.
 TEST(Breakdown, AFilmHandedOnRecoveringIsHeldUntilItsRecoveryEnds) {
   const HandedOnFilm f;
   const Network net = f.network();
-  TransientOptions o = f.options(6e-6, 10.0, 0);
-  o.gaps[0].held_until = 2e-6;
-  o.gaps[0].recovery_time = 5e-6;
-  const TransientSolution s = make_backend("native")->solve_transient(net, o);
-  ASSERT_EQ(s.discharges.size(), 1u);
-  const Discharge& d = s.discharges[0];
-  EXPECT_FALSE(d.continued);
-  EXPECT_NEAR(d.start, 2e-6, 1e-12);
-  EXPECT_NEAR(d.voltage, 10.0, 1e-6);
-  const double arc = f.tau() * std::log((10.0 - f.arc) / (f.extinction() - f.arc));
-  EXPECT_NEAR(d.end - d.start, arc, 1e-9);
-  ASSERT_EQ(s.gap_end.size(), 1u);
-  EXPECT_EQ(s.gap_end[0].burning, 0);
-  EXPECT_NEAR(s.gap_end[0].held_until, d.end + 5e-6, 1e-12);
-  o.gaps[0].held_until = 2e-6;
-  o.gaps[0].recovery_time = 0.0;
-  EXPECT_THROW(make_backend("ngspice")->solve_transient(net, o), std::invalid_argument);
+  for (const std::string backend : {"native", "ngspice", "ngspice-batch"}) {
+    SCOPED_TRACE(backend);
+    const double tol = backend == "native" ? 1e-12 : f.options(1, 0, 0).step;
+    const double arc = f.tau() * std::log((10.0 - f.arc) / (f.extinction() - f.arc));
+    TransientOptions o = f.options(6e-6, 10.0, 0);
+    o.gaps[0].held_until = 2e-6;
+    o.gaps[0].recovery_time = 5e-6;
+    const TransientSolution s = make_backend(backend)->solve_transient(net, o);
+    ASSERT_EQ(s.discharges.size(), 1u);
+    const Discharge& d = s.discharges[0];
+    EXPECT_FALSE(d.continued);
+    EXPECT_NEAR(d.start, 2e-6, tol);
+    EXPECT_NEAR(d.voltage, 10.0, backend == "native" ? 1e-6 : 1e-3);
+    EXPECT_NEAR(d.end - d.start, arc, backend == "native" ? 1e-9 : tol);
+    ASSERT_EQ(s.gap_end.size(), 1u);
+    EXPECT_EQ(s.gap_end[0].burning, 0);
+    EXPECT_NEAR(s.gap_end[0].held_until, 2e-6 + arc + 5e-6, tol);
+    // Held on without a recovery of its own: struck at 2 µs all the same, and free at the end.
+    o.gaps[0].recovery_time = 0.0;
+    const TransientSolution free = make_backend(backend)->solve_transient(net, o);
+    ASSERT_EQ(free.discharges.size(), 1u);
+    EXPECT_NEAR(free.discharges[0].start, 2e-6, tol);
+    EXPECT_EQ(free.gap_end[0].held_until, 0.0);
+    std::printf("%s: held film struck at %.6g s (hold ends at 2e-06 s), held on until %.6g s\n",
+                backend.c_str(), d.start, s.gap_end[0].held_until);
+  }
+}
+
+// An open film handed on above its threshold (a window's films thinner than the last one's
+// that left the charge): it breaks down at t = 0, a new discharge, whose arc goes out at
+// τ·ln((v0 − V_arc)/(V_ext − V_arc)) having passed C·(v0 − V_ext) and taken
+// ½C(v0² − V_ext²). (Its root function v − V_th starts positive and never crossed zero: the
+// native transient held 12 V on an 8 V film to the end.)
+TEST(Breakdown, AnOpenFilmAboveItsThresholdAtTheStartBreaksDownAtOnce) {
+  const HandedOnFilm f;
+  const Network net = f.network();
+  const double v0 = 12.0;
+  const double t_ext = f.tau() * std::log((v0 - f.arc) / (f.extinction() - f.arc));
+  const double charge = f.C * (v0 - f.extinction());
+  const double energy = 0.5 * f.C * (v0 * v0 - f.extinction() * f.extinction());
+  for (const std::string backend : {"native", "ngspice", "ngspice-batch"}) {
+    SCOPED_TRACE(backend);
+    const double tol = backend == "native" ? 1e-9 : f.options(1, 0, 0).step;
+    for (const double v : {v0, -v0}) {
+      const TransientSolution s =
+          make_backend(backend)->solve_transient(net, f.options(4e-6, v, 0));
+      ASSERT_EQ(s.discharges.size(), 1u) << v;
+      const Discharge& d = s.discharges[0];
+      EXPECT_FALSE(d.continued);
+      EXPECT_EQ(d.start, 0.0);
+      EXPECT_NEAR(d.voltage, v0, 1e-6 * v0);
+      EXPECT_NEAR(d.end, t_ext, tol);
+      EXPECT_NEAR(d.charge, charge, 0.01 * charge);
+      EXPECT_NEAR(d.energy, energy, 0.01 * energy);
+      EXPECT_NEAR(std::abs(s.node_voltages.back()[1]), f.extinction(), 1e-3 * f.extinction());
+    }
+    // At its threshold exactly it breaks down too (native: ngspice's switch compares its
+    // VT + VH, the threshold to rounding); just below, it holds.
+    if (backend == "native") {
+      EXPECT_EQ(make_backend(backend)
+                    ->solve_transient(net, f.options(4e-6, f.threshold, 0))
+                    .discharges.size(),
+                1u);
+    }
+    EXPECT_TRUE(make_backend(backend)
+                    ->solve_transient(net, f.options(4e-6, 0.999 * f.threshold, 0))
+                    .discharges.empty());
+  }
 }
 
 }  // namespace bearingsim::electrics
@@ -330,10 +382,28 @@ TEST(Breakdown, AFilmThatRecoversSlowlyBreaksDownWhenItsRecoveryEnds) {
   ASSERT_EQ(quick.discharges.size(), instant.discharges.size());
   for (std::size_t k = 0; k < quick.discharges.size(); ++k)
     EXPECT_NEAR(quick.discharges[k].start, instant.discharges[k].start, 1e-10) << k;
-  // ngspice's switches have none: refused rather than ignored.
-  options.gaps[0].recovery_time = 1e-6;
-  EXPECT_THROW(make_backend("ngspice")->solve_transient(contact.network(stop), options),
-               std::invalid_argument);
+  // ngspice, the recovery in XSPICE's digital parts (a buffer falling t_rec after the arc):
+  // the same discharges, each within one report step of the native one, and each recovery
+  // ending t_rec after its own arc went out within one step.
+  options.gaps[0].recovery_time = 2.0 * climb;
+  for (const char* backend : {"ngspice", "ngspice-batch"}) {
+    const TransientSolution spice =
+        make_backend(backend)->solve_transient(contact.network(stop), options);
+    ASSERT_EQ(spice.discharges.size(), slow.discharges.size()) << backend;
+    double worst = 0.0;
+    for (std::size_t k = 0; k < slow.discharges.size(); ++k) {
+      EXPECT_NEAR(spice.discharges[k].start, slow.discharges[k].start, options.step)
+          << backend << k;
+      worst = std::max(worst, std::abs(spice.discharges[k].start - slow.discharges[k].start));
+      if (k > 0) {
+        EXPECT_NEAR(spice.discharges[k].start, spice.discharges[k - 1].end + 2.0 * climb,
+                    options.step)
+            << backend << k;
+      }
+    }
+    std::printf("%s: %zu discharges with a recovery of %.3g s, starts within %.3g s of native\n",
+                backend, spice.discharges.size(), 2.0 * climb, worst);
+  }
 }
 
 }  // namespace bearingsim::electrics
