@@ -185,6 +185,107 @@ TEST(InverterScene, MixedFilmsShortTheBearingAtLightLoadAndLowSpeed) {
   check_inverter_run("inverter_light", "--set shaft.speed=209.44 --set load.Fr=-600", false);
 }
 
+// The comparison with "The Influence of Load and Speed on the Initial Breakdown of Rolling
+// Bearings Exposed to Electrical Currents" (Lubricants 12(1):1, 2024; docs/studies.md,
+// "Bearing currents: critical voltage and discharge rate over speed and load"), on the
+// shipped scene's coarse rings and 6 windows of one period (the critical voltage is the
+// films' thresholds through each ball's divider: no long transient needed). Measured first
+// breakdowns, Table A1: 3–4.5 V at 2000 rpm and 5–6 V at 7000 rpm (Fr = 1800 N, Fa = 900 N),
+// 1.5–2.5 V at Fr = 600 N (7000 rpm).
+// - Agrees: the largest critical voltage rises with speed, 2000 < 4000 < 7000 rpm at 1800 N
+//   (thicker films: h_min ∝ u^0.68), and with load, 600 < 1200 < 1800 N at 7000 rpm.
+// - But not through the film's load term (h_min ∝ W^−0.073 thins it under load): through
+//   the entrainment speed, which the skidding balls lose at light load, and through which
+//   balls are loaded (light load: thin films of barely loaded balls set the minimum).
+// - Disagrees at 2000 rpm: the mixed films' asperity contacts short the bearing, nothing
+//   breaks down (its voltage stays below the critical one), where the measurement found
+//   first breakdowns.
+TEST(InverterScene, CriticalVoltageRisesWithSpeedAndLoadAsTheLubricantsMeasurements) {
+  struct Case {
+    double rpm, load;
+    double critical_max = 0.0, critical_min = 0.0, bearing_max = 0.0;
+    double most_loaded_threshold = 0.0;  // [V] mean over windows of the most loaded film's
+    double most_loaded_speed = 0.0;      // [m/s] its entrainment speed, as the threshold
+    int count = 0;
+  };
+  std::vector<Case> cases = {{2000, 1800}, {4000, 1800}, {7000, 1800}, {7000, 1200}, {7000, 600}};
+  for (Case& c : cases) {
+    const fs::path out = fresh_dir("inverter_lubricants");
+    const double omega = c.rpm * 2.0 * std::numbers::pi / 60.0;
+    const CliResult r = cli("run --quiet " + kInverter +
+                            " --set rings.particles=3000 --set time.dt=2e-8 --set drive.periods=1"
+                            " --set shaft.speed=" +
+                            std::to_string(omega) + " --set load.Fr=-" + std::to_string(c.load) +
+                            " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(out / "summary.json");
+    const json s = json::parse(in)["discharges"];
+    EXPECT_EQ(s["errors"], 0) << c.rpm << " rpm, " << c.load << " N";
+    EXPECT_EQ(s["windows"], 6);
+    c.critical_max = s["critical_voltage_V"]["max"].get<double>();
+    c.critical_min = s["critical_voltage_V"]["min"].get<double>();
+    c.bearing_max = s["bearing_voltage_max_V"].get<double>();
+    c.count = s["count"].get<int>();
+    const auto f = bearingsim::output::H5File::open_read_only(out / "results.h5");
+    const auto threshold = f.read_double_dataset("/observables/drive/threshold").values;
+    const auto load = f.read_double_dataset("/observables/drive/contact_load").values;
+    const auto speed = f.read_double_dataset("/observables/drive/entrainment_speed").values;
+    const std::size_t contacts = 18, windows = threshold.size() / contacts;
+    ASSERT_EQ(windows, 6u);
+    // The most loaded film that carries a gap (a film in mixed lubrication may carry none).
+    int gapped = 0;
+    for (std::size_t w = 0; w < windows; ++w) {
+      std::size_t most = contacts * windows;
+      for (std::size_t k = w * contacts; k < (w + 1) * contacts; ++k)
+        if (std::isfinite(threshold[k]) && (most == contacts * windows || load[k] > load[most]))
+          most = k;
+      if (most == contacts * windows) continue;
+      c.most_loaded_threshold += threshold[most];
+      c.most_loaded_speed += speed[most];
+      ++gapped;
+    }
+    if (c.rpm > 2000) {
+      EXPECT_EQ(gapped, 6) << c.rpm << " rpm, " << c.load << " N";
+    }
+    if (gapped > 0) {
+      c.most_loaded_threshold /= gapped;
+      c.most_loaded_speed /= gapped;
+    }
+    std::printf(
+        "%5.0f rpm %5.0f N: critical voltage %.2f-%.2f V, most loaded film %.2f V at %.2f m/s, "
+        "%d discharges, bearing voltage up to %.3g V\n",
+        c.rpm, c.load, c.critical_min, c.critical_max, c.most_loaded_threshold, c.most_loaded_speed,
+        c.count, c.bearing_max);
+    fs::remove_all(out);
+  }
+  const Case &slow = cases[0], &mid = cases[1], &fast = cases[2];
+  const Case &medium_load = cases[3], &light = cases[4];
+  // Speed, as measured: rising.
+  EXPECT_LT(slow.critical_max, mid.critical_max);
+  EXPECT_LT(mid.critical_max, fast.critical_max);
+  // Load, as measured: rising at 7000 rpm ...
+  EXPECT_LT(light.critical_max, medium_load.critical_max);
+  EXPECT_LT(medium_load.critical_max, fast.critical_max);
+  // ... but not through Hamrock–Dowson's load term, which alone thins the film under 3× the
+  // load by 7.7 % (×0.923): the most loaded film's threshold rises with the load, because
+  // its entrainment speed does (the balls skid at light load, and the film thins with
+  // u^0.68).
+  EXPECT_GT(fast.most_loaded_threshold, light.most_loaded_threshold);
+  EXPECT_GT(fast.most_loaded_speed, light.most_loaded_speed);
+  // 2000 rpm: shorted, no breakdown (the measurement: breakdowns at 3–4.5 V).
+  EXPECT_EQ(slow.count, 0);
+  EXPECT_LT(slow.bearing_max, slow.critical_min);
+  // Above 2000 rpm the films break down in the model too.
+  EXPECT_GT(mid.count, 0);
+  EXPECT_GT(fast.count, 0);
+  EXPECT_GT(light.count, 0);
+  std::printf(
+      "speed 2000->7000 rpm at 1800 N: critical voltage x%.2f (measured x1.1-2.0, "
+      "Hamrock-Dowson's film x%.2f); load 600->1800 N at 7000 rpm: x%.2f (measured x2-4)\n",
+      fast.critical_max / slow.critical_max, std::pow(3.5, 0.68),
+      fast.critical_max / light.critical_max);
+}
+
 // The drive's transient in ngspice (`--electrical ngspice`: the films' gaps as switches with
 // hysteresis) against the native IDA with root finding, on the scene reduced to two windows
 // of two periods: the same discharges (ball, race) at the same times within one report step,
