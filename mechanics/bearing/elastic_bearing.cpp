@@ -353,7 +353,7 @@ void ElasticBearing::drift(double dt) {
   movement_fresh_ = true;
 }
 
-template <class Law, bool kFriction, bool kDamping, bool kRecord>
+template <class Law, bool kFriction, bool kDamping, bool kApproach, bool kRecord>
 void ElasticBearing::race_contacts(const Law& law, int race, double* ball_fx, double* ball_fy,
                                    double* ball_torque) {
   const int Z = geometry_.balls;
@@ -370,7 +370,6 @@ void ElasticBearing::race_contacts(const Law& law, int race, double* ball_fx, do
   const double* pvy = bb.vy().data();
   const double* pw = bb.omega().data();
   const bool inner = race == inner_race;
-  const bool damp_approach = config_.contact.normal_damping == NormalDamping::ball_approach;
   for (int b = 0; b < Z; ++b) {
     NeighbourList& list = lists_[race][b];
     const double xb = e.ball_x[b], yb = e.ball_y[b];
@@ -411,7 +410,7 @@ void ElasticBearing::race_contacts(const Law& law, int race, double* ball_fx, do
           vy = vyb - wb * nx * ball_arm - (pvy[i] + pw[i] * nx * particle_arm);
         }
         double vn = vx * nx + vy * ny;
-        if (damp_approach) {
+        if constexpr (kApproach) {
           const double rel_x = vxb - pvx[i] - spin * (py[i] - ray_oy);
           const double rel_y = vyb - pvy[i] + spin * (px[i] - ray_ox);
           vn = (rel_x * erx + rel_y * ery) * (erx * nx + ery * ny);
@@ -453,7 +452,7 @@ struct ContactsContext {
 };
 }  // namespace
 
-template <class Law, bool kFriction, bool kDamping>
+template <class Law, bool kFriction, bool kDamping, bool kApproach>
 void ElasticBearing::contacts_task(void* context, std::ptrdiff_t begin, std::ptrdiff_t end,
                                    int /*thread*/, int /*threads*/) {
   const auto& c = *static_cast<const ContactsContext<Law>*>(context);
@@ -470,13 +469,13 @@ void ElasticBearing::contacts_task(void* context, std::ptrdiff_t begin, std::ptr
   for (int race : {0, 1}) {
     const int anchor = self.races_[race].contact_anchor;
     if (begin <= anchor && anchor < end)
-      self.race_contacts<Law, kFriction, kDamping, false>(*c.law, race, self.race_fx_[race].data(),
-                                                          self.race_fy_[race].data(),
-                                                          self.race_torque_[race].data());
+      self.race_contacts<Law, kFriction, kDamping, kApproach, false>(
+          *c.law, race, self.race_fx_[race].data(), self.race_fy_[race].data(),
+          self.race_torque_[race].data());
   }
 }
 
-template <class Law, bool kFriction, bool kDamping, bool kRecord>
+template <class Law, bool kFriction, bool kDamping, bool kApproach, bool kRecord>
 void ElasticBearing::forces(const Law& law) {
   const int Z = geometry_.balls;
   const double dt = dt_;
@@ -502,7 +501,7 @@ void ElasticBearing::forces(const Law& law) {
   } else {
     ContactsContext<Law> context{this, &law};
     solid_->compute_bond_loads(
-        {&ElasticBearing::contacts_task<Law, kFriction, kDamping>, &context});
+        {&ElasticBearing::contacts_task<Law, kFriction, kDamping, kApproach>, &context});
   }
   RollingElements& e = elements_;
   e.begin_forces(config_);
@@ -511,7 +510,7 @@ void ElasticBearing::forces(const Law& law) {
     begin_recording();
     particle_loads_.clear();
     for (int race = 0; race < 2; ++race)
-      race_contacts<Law, kFriction, kDamping, true>(
+      race_contacts<Law, kFriction, kDamping, kApproach, true>(
           law, race, race_fx_[race].data(), race_fy_[race].data(), race_torque_[race].data());
   }
   for (int race = 0; race < 2; ++race)

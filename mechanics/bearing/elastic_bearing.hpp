@@ -193,17 +193,17 @@ class ElasticBearing final : public RollingBearing, public ParticleFields {
                           int threads);
   // One race's ball contacts (all balls): loads into the particles' resultants and each
   // ball's sums into fx, fy, torque [Z]; with kRecord also the recording's lists.
-  template <class Law, bool kFriction, bool kDamping, bool kRecord>
+  template <class Law, bool kFriction, bool kDamping, bool kApproach, bool kRecord>
   void race_contacts(const Law& law, int race, double* fx, double* fy, double* torque);
   // In the force evaluation's parallel region once the bond loads are done, each thread on
   // its share: the resultants of the shaft's particles it holds, and the contacts of the
   // races it owns.
-  template <class Law, bool kFriction, bool kDamping>
+  template <class Law, bool kFriction, bool kDamping, bool kApproach>
   static void contacts_task(void* context, std::ptrdiff_t begin, std::ptrdiff_t end, int thread,
                             int threads);
   double estimate_critical_time_step() const;
 
-  template <class Law, bool kFriction, bool kDamping, bool kRecord>
+  template <class Law, bool kFriction, bool kDamping, bool kApproach, bool kRecord>
   void forces(const Law& law);
   template <class Law>
   double potential_energy(const Law& law) const;

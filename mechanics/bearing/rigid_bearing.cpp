@@ -111,7 +111,7 @@ void RigidBearing::drift(double dt) {
   elements_.drift(dt, config_.drive);
 }
 
-template <class Law, bool kFriction, bool kDamping, bool kRecord, bool kOde>
+template <class Law, bool kFriction, bool kDamping, bool kApproach, bool kRecord, bool kOde>
 void RigidBearing::forces(const Law& law) {
   RollingElements& e = elements_;
   const int Z = geometry_.balls;
@@ -123,7 +123,6 @@ void RigidBearing::forces(const Law& law) {
   if constexpr (kRecord) begin_recording();
   const double cs = std::cos(e.shaft_angle), sn = std::sin(e.shaft_angle);
   const double rb = e.ball_radius;
-  const bool damp_approach = config_.contact.normal_damping == NormalDamping::ball_approach;
 
   for (int race = 0; race < 2; ++race) {
     const Race& r = races_[race];
@@ -179,7 +178,7 @@ void RigidBearing::forces(const Law& law) {
             vx -= e.shaft_vx - e.shaft_w * cy;
             vy -= e.shaft_vy + e.shaft_w * cx;
           }
-          const double vn = damp_approach ? approach * (erx * nx + ery * ny) : vx * nx + vy * ny;
+          const double vn = kApproach ? approach * (erx * nx + ery * ny) : vx * nx + vy * ny;
           const double vt = -vx * ny + vy * nx;
           ContactForce f;
           if constexpr (kOde) {

@@ -73,9 +73,12 @@ class RigidBearing final : public RollingBearing, public OdeModel {
   void rebuild_list(int race, int ball, double local_x, double local_y);
   double estimate_critical_time_step() const;
 
+  // kApproach: the ball–race dampers take the ball's approach along its ray
+  // (contact.normal_damping = "ball_approach"), not each contact's own normal speed.
   // kOde: the springs are read from ode_y_ and their rates written to ode_ydot_, the lists'
   // own springs are left alone (the ODE form's right-hand side).
-  template <class Law, bool kFriction, bool kDamping, bool kRecord, bool kOde = false>
+  template <class Law, bool kFriction, bool kDamping, bool kApproach, bool kRecord,
+            bool kOde = false>
   void forces(const Law& law);
   std::size_t ode_body_size() const { return std::size_t(8 * geometry_.balls + 4); }
   // Normalised gaps (d² − r_sum²)/r_sum², < 0 when overlapping: ball and race slot s (cs,

@@ -5,9 +5,10 @@
 // with the races' particles, the neighbour lists, the kick and drift of its rings.
 //
 // Kernels: a model has
-//   template <class Law, bool kFriction, bool kDamping, bool kRecord> void forces(const Law&);
+//   template <class Law, bool kFriction, bool kDamping, bool kApproach, bool kRecord>
+//   void forces(const Law&);
 //   template <class Law> double potential_energy(const Law&) const;
-// (and, with an ODE form, forces<Law, F, D, false, true> for its right-hand side).
+// (and, with an ODE form, forces<Law, F, D, A, false, true> for its right-hand side).
 // select_kernels<Model>() instantiates them for the contact law and effects of the
 // configuration, once at construction: one indirect call per force evaluation, none per
 // contact.
@@ -155,29 +156,35 @@ void RollingBearing::select_kernels() {
   // Every combination of law and effects is its own instantiation: the choice is made
   // here, once, and never again per contact or per step.
   auto pick = [&]<class Law>(const Law&) {
-    auto choose = [&]<bool F, bool D>() {
+    auto choose = [&]<bool F, bool D, bool A>() {
       kernels_.step = [](RollingBearing& s) {
         auto& m = static_cast<Model&>(s);
-        m.template forces<Law, F, D, false>(m.laws_.template get<Law>());
+        m.template forces<Law, F, D, A, false>(m.laws_.template get<Law>());
       };
       kernels_.recording = [](RollingBearing& s) {
         auto& m = static_cast<Model&>(s);
-        m.template forces<Law, F, D, true>(m.laws_.template get<Law>());
+        m.template forces<Law, F, D, A, true>(m.laws_.template get<Law>());
       };
       if constexpr (std::is_base_of_v<OdeModel, Model>)
         kernels_.ode = [](RollingBearing& s) {
           auto& m = static_cast<Model&>(s);
-          m.template forces<Law, F, D, false, true>(m.laws_.template get<Law>());
+          m.template forces<Law, F, D, A, false, true>(m.laws_.template get<Law>());
         };
     };
-    if (fx.friction && fx.damping)
-      choose.template operator()<true, true>();
+    // The ball_approach damper (A) only matters where there is damping.
+    const bool approach = config_.contact.normal_damping == NormalDamping::ball_approach;
+    if (fx.friction && fx.damping && approach)
+      choose.template operator()<true, true, true>();
+    else if (fx.friction && fx.damping)
+      choose.template operator()<true, true, false>();
     else if (fx.friction)
-      choose.template operator()<true, false>();
+      choose.template operator()<true, false, false>();
+    else if (fx.damping && approach)
+      choose.template operator()<false, true, true>();
     else if (fx.damping)
-      choose.template operator()<false, true>();
+      choose.template operator()<false, true, false>();
     else
-      choose.template operator()<false, false>();
+      choose.template operator()<false, false, false>();
     kernels_.potential_energy = [](const RollingBearing& s) {
       const auto& m = static_cast<const Model&>(s);
       return m.potential_energy(m.laws_.template get<Law>());
