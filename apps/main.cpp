@@ -15,6 +15,7 @@
 #include "run/cases.hpp"
 #include "run/collect.hpp"
 #include "run/compare.hpp"
+#include "run/diagnose.hpp"
 #include "run/measurement.hpp"
 #include "run/memory_estimate.hpp"
 #include "run/report.hpp"
@@ -54,12 +55,13 @@ struct CliOptions {
   app::CompareOptions compare;
   app::MeasurementOptions measurement;
   std::string compare_out;
+  std::string diagnose_run, diagnose_out;
 };
 
 // The subcommands, by what they produce.
 struct Commands {
   CLI::App *run, *report, *netlist, *statics, *calibrate, *study, *sweep, *collect, *keys, *show,
-      *compare;
+      *compare, *diagnose;
 };
 
 // Runs of one scene: run, netlist, static, calibrate.
@@ -199,6 +201,18 @@ void add_info_commands(CLI::App& cli, CliOptions& o, Commands& c) {
       ->capture_default_str();
   c.compare->add_flag("--differences", o.compare.differences_only,
                       "Only the numbers beyond the tolerance");
+
+  c.diagnose = cli.add_subcommand(
+      "diagnose",
+      "Diagnose a finished run again from its recorded signal, against a healthy run of the "
+      "same bearing, load and speed (writes RUN/diagnosis.json)");
+  c.diagnose->add_option("RUN", o.diagnose_run, "The run's results folder")->required();
+  c.diagnose->add_option("--baseline", o.baseline_dir,
+                         "The healthy run's folder (default: the run's own baseline as it ran: "
+                         "RUN/healthy_twin with diagnosis.baseline = healthy_twin, else none)");
+  c.diagnose->add_option("--set", o.overrides, "Override a diagnosis.* key")->take_all();
+  c.diagnose->add_option("--out", o.diagnose_out,
+                         "The JSON file written (default RUN/diagnosis.json)");
 
   c.keys = cli.add_subcommand("keys", "List every scene key with its default and unit");
   c.keys->add_flag("--markdown", o.markdown, "As the Markdown table of docs/keys.md");
@@ -366,6 +380,17 @@ int dispatch(const Commands& c, CliOptions& o) {
     return 0;
   }
   if (*c.report) return app::make_report(o.report_dir, o.quiet);
+  if (*c.diagnose) {
+    app::DiagnoseRequest request;
+    request.run_dir = o.diagnose_run;
+    if (c.diagnose->count("--baseline") > 0) {
+      if (o.baseline_dir.empty()) throw app::SceneError("--baseline: must name a run's folder");
+      request.baseline_dir = o.baseline_dir;
+    }
+    request.overrides = o.overrides;
+    request.out_file = o.diagnose_out;
+    return app::diagnose_command(request, std::cout);
+  }
   if (*c.compare && app::is_measurement_file(o.compare_b))
     return app::measurement_compare_command(o.compare_a, o.compare_b, o.compare_out, o.measurement,
                                             std::cout);

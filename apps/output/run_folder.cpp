@@ -87,6 +87,7 @@ const std::vector<std::string>& run_file_names() {
                                                  "run.log",
                                                  "report.html",
                                                  "comparison.json",
+                                                 "diagnosis.json",
                                                  "figures",
                                                  ".results.h5.partial",
                                                  ".results.h5.final.partial",

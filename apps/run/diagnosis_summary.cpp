@@ -1,5 +1,7 @@
 #include "run/diagnosis_summary.hpp"
 
+#include <cmath>
+
 namespace bearingsim::app {
 namespace {
 
@@ -62,6 +64,48 @@ void write_spectrum(output::H5File& file, const std::string& group, const diagno
 }
 
 }  // namespace
+
+DiagnosedSignal diagnosed_signal(const std::vector<double>& times,
+                                 const std::vector<double>& resistance,
+                                 const std::vector<double>& magnitude, double from_s,
+                                 double half_step, bool lubricated) {
+  std::vector<double> window, finite_magnitude;
+  bool any_open = false;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (times[i] < from_s - half_step) continue;
+    window.push_back(resistance[i]);
+    any_open = any_open || !std::isfinite(resistance[i]);
+    if (i < magnitude.size() && std::isfinite(magnitude[i]))
+      finite_magnitude.push_back(magnitude[i]);
+  }
+  if (lubricated && finite_magnitude.size() == window.size() && !window.empty())
+    return {finite_magnitude, "impedance magnitude", "Ohm"};
+  if (!any_open) return {window, "resistance", "Ohm"};
+  for (double& v : window) v = std::isfinite(v) ? 1.0 / v : 0.0;
+  return {window, "conductance", "S"};
+}
+
+DiagnosedSignal recorded_signal(const std::filesystem::path& dir, double from_s, double half_step,
+                                bool lubricated) {
+  const output::H5File file = output::H5File::open_read_only(dir / "results.h5");
+  const output::Series<double> r = file.read_double_series("/observables/resistance");
+  std::vector<double> magnitude;
+  if (lubricated) {
+    const output::Series<double> z = file.read_double_series("/observables/impedance");
+    for (std::size_t i = 0; i < z.frames(); ++i) magnitude.push_back(z.value.values[2 * i]);
+  }
+  return diagnosed_signal(r.time, r.value.values, magnitude, from_s, half_step, lubricated);
+}
+
+diagnosis::DiagnosisSettings diagnosis_settings(const Scene& scene, const DiagnosedSignal& signal) {
+  diagnosis::DiagnosisSettings settings;
+  settings.rise_db = scene.number("diagnosis.rise_db");
+  settings.min_impacts = int(scene.integer("diagnosis.min_impacts"));
+  settings.impact_alpha = scene.number("diagnosis.impact_alpha");
+  settings.impact_window_s = scene.number("diagnosis.impact_window");
+  settings.impact_sign = signal.name == "conductance" ? -1 : +1;
+  return settings;
+}
 
 diagnosis::BearingFrequencies bearing_frequencies(const mechanics::KinematicFrequencies& k) {
   return {k.shaft_hz, k.ftf_hz, k.bpfo_hz, k.bpfi_hz, k.bsf_hz};

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <span>
 #include <string>
 #include <vector>
@@ -11,10 +12,33 @@
 #include "diagnosis/diagnosis.hpp"
 #include "mechanics/theory.hpp"
 #include "output/h5file.hpp"
+#include "scene/scene.hpp"
 
 namespace bearingsim::app {
 
 diagnosis::BearingFrequencies bearing_frequencies(const mechanics::KinematicFrequencies& k);
+
+// The signal of the statistics window as the diagnosis reads it (docs/model.md §11): |Z|
+// when lubricated, else R, or the conductance 1/R (0 when open) if any sample is open.
+struct DiagnosedSignal {
+  std::vector<double> samples;
+  std::string name, unit;
+};
+
+// The samples at times >= from_s − half_step; magnitude: |Z| per sample (NaN when not
+// lubricated), may be empty.
+DiagnosedSignal diagnosed_signal(const std::vector<double>& times,
+                                 const std::vector<double>& resistance,
+                                 const std::vector<double>& magnitude, double from_s,
+                                 double half_step, bool lubricated);
+
+// A finished run's signal (a baseline's, or the run `bearingsim diagnose` reads), from its
+// DIR/results.h5 over the same window: its R(t) and, when lubricated, |Z|(t).
+DiagnosedSignal recorded_signal(const std::filesystem::path& dir, double from_s, double half_step,
+                                bool lubricated);
+
+// The scene's diagnosis.* settings for this signal (a conductance's impacts are drops).
+diagnosis::DiagnosisSettings diagnosis_settings(const Scene& scene, const DiagnosedSignal& signal);
 
 // What the run is compared with (docs/model.md §11.3): the baseline's signal over the same
 // window, where it came from ("self", the healthy twin's folder, --baseline DIR), or why it

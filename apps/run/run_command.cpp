@@ -8,10 +8,7 @@
 #include "run/setup.hpp"
 
 namespace bearingsim::app {
-namespace {
 
-// A baseline is the same bearing at the same load and speed, sampled alike: its folder holds
-// a run's results.h5 and scene.toml, and those keys agree (else exit 2, nothing written).
 void check_baseline(const std::filesystem::path& dir, const Scene& scene) {
   const std::string where = "--baseline " + dir.string();
   for (const char* file : {"results.h5", "scene.toml"})
@@ -23,13 +20,18 @@ void check_baseline(const std::filesystem::path& dir, const Scene& scene) {
       throw SceneError(where + ": its " + key + " = " + std::to_string(base.number(key)) +
                        ", this scene's " + std::to_string(scene.number(key)) +
                        " (a baseline runs at the same load and speed)");
-  for (const char* key : {"bearing.name", "electrical.model"})
+  for (const char* key : {"bearing.name", "electrical.model", "lubrication.model"})
     if (base.string(key) != scene.string(key))
       throw SceneError(where + ": its " + key + " = " + base.string(key) + ", this scene's " +
                        scene.string(key));
+  // The baseline's extremes are the impact thresholds: over a shorter record they are lower,
+  // and the run's own noise would strike.
+  if (base.number("time.duration") < scene.number("time.duration"))
+    throw SceneError(where +
+                     ": its time.duration = " + std::to_string(base.number("time.duration")) +
+                     " s, this scene's " + std::to_string(scene.number("time.duration")) +
+                     " s (a baseline at least as long as the run)");
 }
-
-}  // namespace
 
 RunOutcome run_request(const RunRequest& request) {
   const Scene scene = Scene::load(request.scene_path, request.overrides);

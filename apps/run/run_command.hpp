@@ -2,10 +2,12 @@
 // run a scene the same way and fail with the same one-line messages.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "run/run.hpp"
+#include "scene/scene.hpp"
 
 namespace bearingsim::app {
 
@@ -15,6 +17,11 @@ struct RunRequest {
   RunOptions options;
   bool allow_large_memory = false;
 };
+
+// A diagnosis baseline (docs/model.md §11.3) is an earlier run of the same bearing at the
+// same load and speed, sampled alike and at least as long: its folder holds a results.h5 and
+// a scene.toml whose keys agree. Throws SceneError naming --baseline (exit 2).
+void check_baseline(const std::filesystem::path& dir, const Scene& scene);
 
 // Loads the scene with its overrides, checks the memory estimate and the output folders
 // before the set-up (which can take seconds), then runs it. Bad input throws SceneError or

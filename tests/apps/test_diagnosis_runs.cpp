@@ -50,35 +50,57 @@ json run(const std::string& name, const std::string& args) {
   return s;
 }
 
-// The healthy 6208 of the defect scenes (6 kN, 500 rad/s, their packing), 0.1 s: made once
-// for the test processes (ctest runs each test in its own, some at once), under a lock, for
-// this build of the CLI (the folder is named by its modification time).
+// A run made once for the test processes (ctest runs each test in its own, some at once),
+// under a lock, for this build of the CLI (the folder is named by its modification time).
+fs::path shared_run(const std::string& name, const std::string& args) {
+  const auto built = fs::last_write_time(BEARINGSIM_CLI).time_since_epoch().count();
+  const fs::path out =
+      fs::temp_directory_path() / ("bearingsim_diagnosis_" + name + "_" + std::to_string(built));
+  const fs::path lock = fs::temp_directory_path() / ("bearingsim_diagnosis_" + name + ".lock");
+  const int fd = ::open(lock.c_str(), O_CREAT | O_RDWR, 0644);
+  ::flock(fd, LOCK_EX);
+  bool complete = false;
+  if (fs::exists(out / "summary.json")) {
+    std::ifstream in(out / "summary.json");
+    complete = json::parse(in, nullptr, false).value("status", "") == "complete";
+  }
+  if (!complete) {
+    const auto r = cli("run " + args + " --quiet --overwrite --out " + out.string());
+    EXPECT_EQ(r.code, 0) << r.err;
+  }
+  ::flock(fd, LOCK_UN);
+  ::close(fd);
+  return out;
+}
+
+// The healthy 6208 of the defect scenes (6 kN, 500 rad/s, their packing), 0.1 s.
 const fs::path& shared_healthy_run() {
-  static const fs::path dir = [] {
-    const auto built = fs::last_write_time(BEARINGSIM_CLI).time_since_epoch().count();
-    const fs::path out =
-        fs::temp_directory_path() / ("bearingsim_diagnosis_healthy_6208_" + std::to_string(built));
-    const fs::path lock = fs::temp_directory_path() / "bearingsim_diagnosis_healthy_6208.lock";
-    const int fd = ::open(lock.c_str(), O_CREAT | O_RDWR, 0644);
-    ::flock(fd, LOCK_EX);
-    bool complete = false;
-    if (fs::exists(out / "summary.json")) {
-      std::ifstream in(out / "summary.json");
-      complete = json::parse(in, nullptr, false).value("status", "") == "complete";
-    }
-    if (!complete) {
-      const auto r = cli("run " + kScenes + "6208_rigid_dynamic.toml" + kLongRun + kShort +
-                         " --quiet --overwrite --out " + out.string());
-      EXPECT_EQ(r.code, 0) << r.err;
-    }
-    ::flock(fd, LOCK_UN);
-    ::close(fd);
-    return out;
-  }();
+  static const fs::path dir =
+      shared_run("healthy_6208", kScenes + "6208_rigid_dynamic.toml" + kLongRun + kShort);
   return dir;
 }
 
 const std::string kAgainstHealthy = " --baseline ";
+
+// The outer-race spall's 0.1 s run against the shared healthy run.
+const fs::path& shared_outer_run() {
+  static const fs::path dir =
+      shared_run("outer_6208", kScenes + "6208_defect_outer.toml" + kShort + kAgainstHealthy +
+                                   shared_healthy_run().string());
+  return dir;
+}
+
+// `bearingsim diagnose RUN ARGS`, written to a scratch file: its JSON (null if it failed).
+json diagnose(const fs::path& run, const std::string& args) {
+  const fs::path out = fresh_dir("diagnose") += ".json";
+  const auto r = cli("diagnose " + run.string() + args + " --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  if (r.code != 0) return nullptr;
+  std::ifstream in(out);
+  const json j = json::parse(in);
+  fs::remove(out);
+  return j;
+}
 
 std::vector<std::string> detected(const json& s) {
   return s["diagnosis"]["detected"].get<std::vector<std::string>>();
@@ -163,8 +185,7 @@ TEST(DiagnosisRuns, BpfoLineOfRStandsFiveTimesAboveTheMedianOfItsSpectrum) {
 }
 
 TEST(DiagnosisRuns, OuterRaceSpallIsBpfoWithinTwoPercent) {
-  const json s = run("outer", kScenes + "6208_defect_outer.toml" + kShort + kAgainstHealthy +
-                                  shared_healthy_run().string());
+  const json s = summary_of(shared_outer_run());
   EXPECT_EQ(detected(s), std::vector<std::string>{"BPFO"});
   EXPECT_EQ(faults(s), std::vector<std::string>{"outer_race"});
   const json& bpfo = s["diagnosis"]["lines"]["BPFO"];
@@ -246,4 +267,43 @@ TEST(DiagnosisRuns, ASmallerBearingFasterWithoutTuning) {
   EXPECT_EQ(faults(s), std::vector<std::string>{"outer_race"});
   EXPECT_NEAR(timed_hz(bpfo), bpfo["expected_hz"].get<double>(),
               0.02 * bpfo["expected_hz"].get<double>());
+}
+
+// `bearingsim diagnose` reads the run back from its results.h5: against the same baseline it
+// is the diagnosis the run made from its samples in memory, number for number.
+TEST(DiagnosisRuns, DiagnosedAfterTheRunAgainstItsBaselineItIsTheRunsOwnDiagnosis) {
+  const json s = summary_of(shared_outer_run());
+  const json d = diagnose(shared_outer_run(), " --baseline " + shared_healthy_run().string());
+  ASSERT_FALSE(d.is_null());
+  EXPECT_EQ(d["baseline"], shared_healthy_run().string());
+  EXPECT_EQ(d["diagnosis"], s["diagnosis"]) << "diagnose:\n"
+                                            << d["diagnosis"].dump(1) << "\nrun:\n"
+                                            << s["diagnosis"].dump(1);
+  EXPECT_EQ(d["diagnosis"]["detected"], json::array({"BPFO"}));
+}
+
+// Without --baseline: the run's own rule (this run had none: the plain rule, which calls the
+// healthy bearing's varying-compliance line at BPFO), again the run's own diagnosis.
+TEST(DiagnosisRuns, DiagnosedAfterTheRunWithoutABaselineItIsThePlainRule) {
+  const json s = summary_of(shared_healthy_run());
+  const json d = diagnose(shared_healthy_run(), "");
+  ASSERT_FALSE(d.is_null());
+  EXPECT_FALSE(d.contains("baseline"));
+  EXPECT_FALSE(d["diagnosis"].contains("baseline"));
+  EXPECT_EQ(d["diagnosis"], s["diagnosis"]);
+}
+
+// The healthy record against a record of the same machine with the spall: nothing strikes
+// beyond what the faulty record showed, so nothing is detected (the rule is one-sided);
+// and a diagnosis.* key changes only the rule (a shorter averaging window, in samples).
+TEST(DiagnosisRuns, DiagnosedAgainstAFaultyRecordTheHealthyOneShowsNothing) {
+  const json d = diagnose(shared_healthy_run(), " --baseline " + shared_outer_run().string() +
+                                                    " --set diagnosis.impact_window=4e-5");
+  ASSERT_FALSE(d.is_null());
+  EXPECT_TRUE(d["diagnosis"]["detected"].empty()) << d["diagnosis"]["detected"];
+  EXPECT_DOUBLE_EQ(d["diagnosis"]["rule"]["impact_window_s"].get<double>(), 4e-5);
+  const double rate =
+      summary_of(shared_healthy_run())["electrical"]["sample_rate_hz"].get<double>();
+  EXPECT_EQ(d["diagnosis"]["baseline"]["impact_window_samples"].get<int>(),
+            int(std::lround(4e-5 * rate)));
 }
