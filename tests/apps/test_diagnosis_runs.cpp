@@ -90,6 +90,14 @@ const fs::path& shared_outer_run() {
   return dir;
 }
 
+// The inner-race spall's 0.1 s run against the shared healthy run.
+const fs::path& shared_inner_run() {
+  static const fs::path dir =
+      shared_run("inner_6208", kScenes + "6208_defect_inner.toml" + kShort + kAgainstHealthy +
+                                   shared_healthy_run().string());
+  return dir;
+}
+
 // `bearingsim diagnose RUN ARGS`, written to a scratch file: its JSON (null if it failed).
 json diagnose(const fs::path& run, const std::string& args) {
   const fs::path out = fresh_dir("diagnose") += ".json";
@@ -209,14 +217,53 @@ TEST(DiagnosisRuns, InnerRaceSpallIsBpfiNotBpfo) {
   // The spall turns with the shaft: the 2D ball bridges the 1 mm pit in the load zone's
   // middle, but a ball near the load zone's edges loses its contact on it, at BPFI. In
   // 0.1 s eight such losses, all in phase (docs/studies.md).
-  const json s = run("inner", kScenes + "6208_defect_inner.toml" + kShort + kAgainstHealthy +
-                                  shared_healthy_run().string());
+  const json s = summary_of(shared_inner_run());
   EXPECT_EQ(detected(s), std::vector<std::string>{"BPFI"});
   EXPECT_EQ(faults(s), std::vector<std::string>{"inner_race"});
   const json& bpfi = s["diagnosis"]["lines"]["BPFI"];
   EXPECT_NEAR(timed_hz(bpfi), bpfi["expected_hz"].get<double>(),
               0.02 * bpfi["expected_hz"].get<double>());
   EXPECT_NEAR(bpfi["sidebands"]["spacing_hz"].get<double>(), 500.0 / (2 * M_PI), 1e-9);
+}
+
+// The BPFI ± shaft sidebands of the 2D model, in closed form (docs/studies.md). Rigid rings
+// without clearance: a ball at ψ from the load direction is pressed δ(ψ) = δ_r·cos ψ (δ_r
+// the shaft's deflection). Over the pit (width w) it sinks w²/(8·r_eff), r_eff = r_b·R_i/
+// (r_b + R_i): where δ(ψ) exceeds that sag both pit edges carry it and its path stays
+// closed; where it is less, and the ball is in the load zone (|ψ| < 90°), it loses its
+// contact — the impact. So the spall strikes only on the arcs θ1 < |θ| < 90° of its shaft
+// phase, cos θ1 = sag/δ_r, and the ± f_shaft lines stand at c_1/c_0 = (1 − sin θ1)/(π/2 − θ1)
+// of BPFI's (Diagnosis.ShaftSidebandsStandAsTheLoadZoneGatePutsThem). Over the envelope's
+// noise, a line L·A above a floor N reads 10·log10(A²·(10^(snr/10) − 1) + 1) dB when
+// BPFI reads snr dB.
+TEST(DiagnosisRuns, InnerRaceShaftSidebandsStandWhereTheLoadZonesEdgesPutThem) {
+  const json s = summary_of(shared_inner_run());
+  const double deflection = s["load_distribution"]["shaft_deflection_m"].get<double>();
+  // The 6208 (data/bearings/6208.toml): ball radius 6.3 mm, inner race radius 24 mm; the
+  // shipped inner spall is 1 mm wide.
+  const double r_ball = 6.3e-3, r_inner = 24e-3, width = 1e-3;
+  const double sag = width * width / (8 * r_ball * r_inner / (r_ball + r_inner));
+  ASSERT_LT(sag, deflection) << "the ball would lose its contact over the whole load zone";
+  const double from = std::acos(sag / deflection);
+  const double gate = (1 - std::sin(from)) / (M_PI / 2 - from);
+  const json& bpfi = s["diagnosis"]["lines"]["BPFI"];
+  const double carrier_db = bpfi["snr_db"].get<double>();
+  auto over_the_floor = [&](double ratio) {
+    return 10 * std::log10(ratio * ratio * (std::pow(10.0, carrier_db / 10) - 1) + 1);
+  };
+  const double expected = over_the_floor(gate);
+  const double lower = bpfi["sidebands"]["lower"]["snr_db"].get<double>();
+  const double upper = bpfi["sidebands"]["upper"]["snr_db"].get<double>();
+  std::printf(
+      "sag %.1f um, deflection %.1f um: arcs %.1f-90 deg, c1/c0 %.3f; BPFI %.1f dB, "
+      "sidebands expected %.1f dB, measured %.1f / %.1f dB (whole load zone: %.1f)\n",
+      sag * 1e6, deflection * 1e6, from * 180 / M_PI, gate, carrier_db, expected, lower, upper,
+      over_the_floor(2 / M_PI));
+  // 2 dB: one periodogram (0.1 s, 10 Hz bins), the strongest of the 2-3 bins within
+  // max(2 %, one bin) of each sideband over their median floor. A gate over the whole load
+  // zone (c_1/c_0 = 2/π) would put them 2.8 dB higher.
+  EXPECT_NEAR(0.5 * (lower + upper), expected, 2.0);
+  EXPECT_GT(over_the_floor(2 / M_PI) - expected, 2.0);
 }
 
 TEST(DiagnosisRuns, BallSpallIsTheBallAtTwiceItsSpinFrequency) {

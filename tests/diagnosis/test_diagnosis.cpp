@@ -9,6 +9,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "diagnosis/diagnosis.hpp"
@@ -152,6 +153,45 @@ TEST(Diagnosis, InnerRaceImpactsAreBpfiWithShaftSidebandsNotBpfo) {
   EXPECT_GE(bpfi.upper_sideband.snr_db, d.settings.threshold_db);
   EXPECT_NEAR(bpfi.lower_sideband.measured_hz, f.bpfi_hz - f.shaft_hz, 0.02 * f.bpfi_hz);
   EXPECT_FALSE(line(d, "BPFO").detected());
+}
+
+// The sidebands' level in closed form. Impacts at BPFI of strength g(θ), θ the spall's shaft
+// phase from the load direction, put lines in the envelope spectrum at BPFI + k·f_shaft in
+// proportion to c_k = (1/2π)∫g(θ)·e^(−ikθ)dθ (the impacts' phases fill [0, 2π) evenly since
+// BPFI/f_shaft is not an integer). For a gate g = 1 on the arcs θ1 < |θ| < θ2 and 0 elsewhere
+// (squared envelope or not: g² = g) c_k/c_0 = (sin kθ2 − sin kθ1)/(k·(θ2 − θ1)). The 2D
+// model's inner spall strikes only near the load zone's edges (docs/studies.md): θ1 = 46°,
+// θ2 = 90° gives ± f_shaft at 0.366 of BPFI (−8.7 dB) and ± 2·f_shaft at 0.649 (−3.8 dB);
+// a gate over the whole load zone (θ1 = 0) gives 2/π (−3.9 dB) and 0.
+double gate_ratio_db(int k, double from, double to) {
+  return 20 * std::log10(std::abs(std::sin(k * to) - std::sin(k * from)) / (k * (to - from)));
+}
+
+TEST(Diagnosis, ShaftSidebandsStandAsTheLoadZoneGatePutsThem) {
+  const BearingFrequencies f = f6208();
+  for (const auto& [from_deg, to_deg] : {std::pair{46.0, 90.0}, std::pair{0.0, 90.0}}) {
+    const double from = from_deg * pi / 180, to = to_deg * pi / 180;
+    std::vector<double> x = noise(50000, 0.01, 21);  // 1 s: 432 impacts, 21 Welch segments
+    add_impacts(x, f.bpfi_hz, 1.0, [&](double t) {
+      const double theta = std::remainder(2 * pi * f.shaft_hz * t, 2 * pi);
+      return std::abs(theta) > from && std::abs(theta) < to ? 1.0 : 0.0;
+    });
+    const Diagnosis d = diagnose(x, rate, f);
+    const LineResult& bpfi = line(d, "BPFI");
+    ASSERT_TRUE(bpfi.detected()) << from_deg;
+    const double carrier = bpfi.fundamental.amplitude;
+    auto relative_db = [&](const Peak& p) { return 20 * std::log10(p.amplitude / carrier); };
+    // 1 dB: the peak's interpolated amplitude between bins, and the noise under a line
+    // 0.37 of the carrier's height.
+    EXPECT_NEAR(relative_db(bpfi.lower_sideband), gate_ratio_db(1, from, to), 1.0) << from_deg;
+    EXPECT_NEAR(relative_db(bpfi.upper_sideband), gate_ratio_db(1, from, to), 1.0) << from_deg;
+    if (from_deg > 0) {
+      for (double side : {-2.0, 2.0}) {
+        const Peak p = find_peak(d.envelope, f.bpfi_hz + side * f.shaft_hz, d.settings.tolerance);
+        EXPECT_NEAR(relative_db(p), gate_ratio_db(2, from, to), 1.0) << side;
+      }
+    }
+  }
 }
 
 TEST(Diagnosis, BallImpactsOnBothRacesAre2xBsf) {
