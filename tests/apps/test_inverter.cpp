@@ -185,6 +185,107 @@ TEST(InverterScene, MixedFilmsShortTheBearingAtLightLoadAndLowSpeed) {
   check_inverter_run("inverter_light", "--set shaft.speed=209.44 --set load.Fr=-600", false);
 }
 
+// The comparison with "The Influence of Load and Speed on the Initial Breakdown of Rolling
+// Bearings Exposed to Electrical Currents" (Lubricants 12(1):1, 2024; docs/studies.md,
+// "Bearing currents: critical voltage and discharge rate over speed and load"), on the
+// shipped scene's coarse rings and 6 windows of one period (the critical voltage is the
+// films' thresholds through each ball's divider: no long transient needed). Measured first
+// breakdowns, Table A1: 3–4.5 V at 2000 rpm and 5–6 V at 7000 rpm (Fr = 1800 N, Fa = 900 N),
+// 1.5–2.5 V at Fr = 600 N (7000 rpm).
+// - Agrees: the largest critical voltage rises with speed, 2000 < 4000 < 7000 rpm at 1800 N
+//   (thicker films: h_min ∝ u^0.68), and with load, 600 < 1200 < 1800 N at 7000 rpm.
+// - But not through the film's load term (h_min ∝ W^−0.073 thins it under load): through
+//   the entrainment speed, which the skidding balls lose at light load, and through which
+//   balls are loaded (light load: thin films of barely loaded balls set the minimum).
+// - Disagrees at 2000 rpm: the mixed films' asperity contacts short the bearing, nothing
+//   breaks down (its voltage stays below the critical one), where the measurement found
+//   first breakdowns.
+TEST(InverterScene, CriticalVoltageRisesWithSpeedAndLoadAsTheLubricantsMeasurements) {
+  struct Case {
+    double rpm, load;
+    double critical_max = 0.0, critical_min = 0.0, bearing_max = 0.0;
+    double most_loaded_threshold = 0.0;  // [V] mean over windows of the most loaded film's
+    double most_loaded_speed = 0.0;      // [m/s] its entrainment speed, as the threshold
+    int count = 0;
+  };
+  std::vector<Case> cases = {{2000, 1800}, {4000, 1800}, {7000, 1800}, {7000, 1200}, {7000, 600}};
+  for (Case& c : cases) {
+    const fs::path out = fresh_dir("inverter_lubricants");
+    const double omega = c.rpm * 2.0 * std::numbers::pi / 60.0;
+    const CliResult r = cli("run --quiet " + kInverter +
+                            " --set rings.particles=3000 --set time.dt=2e-8 --set drive.periods=1"
+                            " --set shaft.speed=" +
+                            std::to_string(omega) + " --set load.Fr=-" + std::to_string(c.load) +
+                            " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(out / "summary.json");
+    const json s = json::parse(in)["discharges"];
+    EXPECT_EQ(s["errors"], 0) << c.rpm << " rpm, " << c.load << " N";
+    EXPECT_EQ(s["windows"], 6);
+    c.critical_max = s["critical_voltage_V"]["max"].get<double>();
+    c.critical_min = s["critical_voltage_V"]["min"].get<double>();
+    c.bearing_max = s["bearing_voltage_max_V"].get<double>();
+    c.count = s["count"].get<int>();
+    const auto f = bearingsim::output::H5File::open_read_only(out / "results.h5");
+    const auto threshold = f.read_double_dataset("/observables/drive/threshold").values;
+    const auto load = f.read_double_dataset("/observables/drive/contact_load").values;
+    const auto speed = f.read_double_dataset("/observables/drive/entrainment_speed").values;
+    const std::size_t contacts = 18, windows = threshold.size() / contacts;
+    ASSERT_EQ(windows, 6u);
+    // The most loaded film that carries a gap (a film in mixed lubrication may carry none).
+    int gapped = 0;
+    for (std::size_t w = 0; w < windows; ++w) {
+      std::size_t most = contacts * windows;
+      for (std::size_t k = w * contacts; k < (w + 1) * contacts; ++k)
+        if (std::isfinite(threshold[k]) && (most == contacts * windows || load[k] > load[most]))
+          most = k;
+      if (most == contacts * windows) continue;
+      c.most_loaded_threshold += threshold[most];
+      c.most_loaded_speed += speed[most];
+      ++gapped;
+    }
+    if (c.rpm > 2000) {
+      EXPECT_EQ(gapped, 6) << c.rpm << " rpm, " << c.load << " N";
+    }
+    if (gapped > 0) {
+      c.most_loaded_threshold /= gapped;
+      c.most_loaded_speed /= gapped;
+    }
+    std::printf(
+        "%5.0f rpm %5.0f N: critical voltage %.2f-%.2f V, most loaded film %.2f V at %.2f m/s, "
+        "%d discharges, bearing voltage up to %.3g V\n",
+        c.rpm, c.load, c.critical_min, c.critical_max, c.most_loaded_threshold, c.most_loaded_speed,
+        c.count, c.bearing_max);
+    fs::remove_all(out);
+  }
+  const Case &slow = cases[0], &mid = cases[1], &fast = cases[2];
+  const Case &medium_load = cases[3], &light = cases[4];
+  // Speed, as measured: rising.
+  EXPECT_LT(slow.critical_max, mid.critical_max);
+  EXPECT_LT(mid.critical_max, fast.critical_max);
+  // Load, as measured: rising at 7000 rpm ...
+  EXPECT_LT(light.critical_max, medium_load.critical_max);
+  EXPECT_LT(medium_load.critical_max, fast.critical_max);
+  // ... but not through Hamrock–Dowson's load term, which alone thins the film under 3× the
+  // load by 7.7 % (×0.923): the most loaded film's threshold rises with the load, because
+  // its entrainment speed does (the balls skid at light load, and the film thins with
+  // u^0.68).
+  EXPECT_GT(fast.most_loaded_threshold, light.most_loaded_threshold);
+  EXPECT_GT(fast.most_loaded_speed, light.most_loaded_speed);
+  // 2000 rpm: shorted, no breakdown (the measurement: breakdowns at 3–4.5 V).
+  EXPECT_EQ(slow.count, 0);
+  EXPECT_LT(slow.bearing_max, slow.critical_min);
+  // Above 2000 rpm the films break down in the model too.
+  EXPECT_GT(mid.count, 0);
+  EXPECT_GT(fast.count, 0);
+  EXPECT_GT(light.count, 0);
+  std::printf(
+      "speed 2000->7000 rpm at 1800 N: critical voltage x%.2f (measured x1.1-2.0, "
+      "Hamrock-Dowson's film x%.2f); load 600->1800 N at 7000 rpm: x%.2f (measured x2-4)\n",
+      fast.critical_max / slow.critical_max, std::pow(3.5, 0.68),
+      fast.critical_max / light.critical_max);
+}
+
 // The drive's transient in ngspice (`--electrical ngspice`: the films' gaps as switches with
 // hysteresis) against the native IDA with root finding, on the scene reduced to two windows
 // of two periods: the same discharges (ball, race) at the same times within one report step,
@@ -302,7 +403,7 @@ TEST(InverterScene, AShortedBearingRunsEveryWindowInBothBackends) {
 // drive.inherit_charge: each window after the first goes on from the last one's end — the
 // bearing's voltage at its start is the voltage the last window left (the rotor's charge),
 // the first window alone starts from rest. lubrication.recovery_time: fewer discharges (a
-// film recovers before it can break down again), and refused with ngspice (no such state).
+// film recovers before it can break down again), the same in ngspice as in native.
 TEST(InverterScene, WindowsGoOnFromTheLastOnesChargeAndFilmsRecover) {
   const std::string reduced =
       "run --quiet " + kInverter +
@@ -337,49 +438,65 @@ TEST(InverterScene, WindowsGoOnFromTheLastOnesChargeAndFilmsRecover) {
               s["count"].get<int>());
   // Going on with a recovery time: a film held at a window's end is held on in the next
   // (DriveState::held_for), so no film breaks down before its recovery ends, across windows
-  // as within them.
-  const fs::path chained = fresh_dir("inverter_recovery_chained");
-  r = cli(reduced + "--set lubrication.recovery_time=5e-5 --set drive.inherit_charge=true --out " +
-          chained.string());
-  ASSERT_EQ(r.code, 0) << r.err;
-  {
-    const auto f = bearingsim::output::H5File::open_read_only(chained / "results.h5");
+  // as within them; in ngspice too (the hold handed on a PWL step, the recovery XSPICE's
+  // delayed buffer), with the same discharges at the same times within one report step.
+  struct Chain {
+    std::vector<double> time;
+    std::vector<std::int64_t> ball, race;
+  };
+  const auto chained_run = [&](const std::string& backend, const fs::path& folder) {
+    const CliResult run =
+        cli(reduced +
+            "--set lubrication.recovery_time=5e-5 --set drive.inherit_charge=true "
+            "--electrical " +
+            backend + " --out " + folder.string());
+    EXPECT_EQ(run.code, 0) << run.err;
+    std::ifstream summary(folder / "summary.json");
+    EXPECT_EQ(json::parse(summary)["discharges"]["errors"], 0) << backend;
+    const auto f = bearingsim::output::H5File::open_read_only(folder / "results.h5");
     const std::string g = "/observables/discharges/";
     const auto run_time = f.read_double_dataset(g + "run_time").values;
     const auto duration = f.read_double_dataset(g + "duration").values;
-    const auto ball = f.read_int64_dataset(g + "ball").values;
-    const auto race = f.read_int64_dataset(g + "race").values;
+    Chain chain{f.read_double_dataset(g + "time").values, f.read_int64_dataset(g + "ball").values,
+                f.read_int64_dataset(g + "race").values};
     const auto windows = f.read_double_dataset("/observables/drive/window_time").values;
-    ASSERT_EQ(windows.size(), 2u);
+    EXPECT_EQ(windows.size(), 2u);
+    if (windows.size() != 2u) return chain;
     const double window_end = windows[0] + 2e-4, recovery = 5e-5;  // two periods of 10 kHz
     std::map<std::pair<std::int64_t, std::int64_t>, double> last_end;
     int held_across = 0;
     for (std::size_t k = 0; k < run_time.size(); ++k) {
-      const auto film = std::pair{ball[k], race[k]};
+      const auto film = std::pair{chain.ball[k], chain.race[k]};
+      // The drive's time runs on: window 2's t = 0 is window 1's end.
+      const double start =
+          run_time[k] < windows[1] ? run_time[k] : window_end + run_time[k] - windows[1];
       if (const auto e = last_end.find(film); e != last_end.end()) {
-        // The drive's time runs on: window 2's t = 0 is window 1's end.
-        const double start =
-            run_time[k] < windows[1] ? run_time[k] : window_end + run_time[k] - windows[1];
-        EXPECT_GE(start, e->second + recovery - 1e-12) << k;
+        EXPECT_GE(start, e->second + recovery - 1e-12) << backend << k;
         if (run_time[k] >= windows[1] && e->second < window_end &&
             e->second + recovery > window_end)
           ++held_across;
       }
-      const double end = run_time[k] < windows[1]
-                             ? run_time[k] + duration[k]
-                             : window_end + run_time[k] - windows[1] + duration[k];
-      last_end[film] = end;
+      last_end[film] = start + duration[k];
     }
-    EXPECT_GT(held_across, 0);  // some film was held over the hand-over
-    std::printf("chained recovery: %zu discharges, %d films held across the windows' hand-over\n",
-                run_time.size(), held_across);
+    EXPECT_GT(held_across, 0) << backend;  // some film was held over the hand-over
+    std::printf("%s chained recovery: %zu discharges, %d films held across the hand-over\n",
+                backend.c_str(), run_time.size(), held_across);
+    return chain;
+  };
+  const fs::path chained = fresh_dir("inverter_recovery_chained"),
+                 chained_spice = fresh_dir("inverter_recovery_ngspice");
+  const Chain native = chained_run("native", chained);
+  const Chain spice = chained_run("ngspice", chained_spice);
+  ASSERT_EQ(spice.time.size(), native.time.size());
+  const double step = 1e-4 / 200;  // a period over points_per_period
+  double worst = 0.0;
+  for (std::size_t k = 0; k < native.time.size(); ++k) {
+    EXPECT_EQ(spice.ball[k], native.ball[k]) << k;
+    EXPECT_EQ(spice.race[k], native.race[k]) << k;
+    EXPECT_NEAR(spice.time[k], native.time[k], step) << k;
+    worst = std::max(worst, std::abs(spice.time[k] - native.time[k]));
   }
-  const fs::path refused = fresh_dir("inverter_recovery_ngspice");
-  r = cli(reduced + "--set lubrication.recovery_time=5e-5 --electrical ngspice --out " +
-          refused.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find("lubrication.recovery_time"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(refused / "summary.json"));
-  for (const fs::path& f : {out, quick, slow, chained, refused}) fs::remove_all(f);
+  std::printf("chained recovery, ngspice vs native: %zu discharges, times within %.3g s\n",
+              native.time.size(), worst);
+  for (const fs::path& f : {out, quick, slow, chained, chained_spice}) fs::remove_all(f);
 }
