@@ -68,6 +68,14 @@ json diagnose_run(const DiagnoseRequest& request) {
     if (b.name != run.name)
       throw SceneError("--baseline " + baseline_dir->string() + ": its signal is its " + b.name +
                        ", the run's its " + run.name);
+    // As check_baseline for the recorded length (an interrupted run's is shorter than its
+    // time.duration): the baseline's extremes are the impact thresholds.
+    if (b.samples.size() < run.samples.size())
+      throw SceneError("--baseline " + baseline_dir->string() + ": its record holds " +
+                       std::to_string(b.samples.size()) +
+                       " samples from t = " + std::to_string(el.statistics_from) +
+                       " s, the run's " + std::to_string(run.samples.size()) +
+                       " (a baseline at least as long as the run)");
     baseline.samples = std::move(b.samples);
     baseline.source = baseline_dir->string();
   } else if (scene.string("diagnosis.baseline") == "healthy_twin") {

@@ -354,3 +354,25 @@ TEST(DiagnosisRuns, DiagnosedAgainstAFaultyRecordTheHealthyOneShowsNothing) {
   EXPECT_EQ(d["diagnosis"]["baseline"]["impact_window_samples"].get<int>(),
             int(std::lround(4e-5 * rate)));
 }
+
+// An interrupted baseline's record is shorter than its scene's time.duration says: its
+// extremes, the impact thresholds, would be lower. diagnose counts the samples: exit 2,
+// naming --baseline, nothing written.
+TEST(DiagnosisRuns, ABaselineRecordShorterThanTheRunIsRefused) {
+  const fs::path cut = fresh_dir("diagnose_cut_baseline");
+  const auto r = cli("run " + kScenes + "6208_rigid_dynamic.toml" + kLongRun +
+                     " --set time.duration=0.01 --quiet --out " + cut.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  // As an interrupted run of the shared healthy run's scene would have left it.
+  std::ifstream in(shared_healthy_run() / "scene.toml");
+  std::ofstream(cut / "scene.toml") << in.rdbuf();
+  const fs::path out = fresh_dir("diagnose_cut") += ".json";
+  const auto refused = cli("diagnose " + shared_healthy_run().string() + " --baseline " +
+                           cut.string() + " --out " + out.string());
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("--baseline"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("samples"), std::string::npos) << refused.err;
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(cut);
+}
