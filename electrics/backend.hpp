@@ -73,10 +73,10 @@ struct BreakdownGap {
   double arc_voltage = 0.0;          // [V] >= 0
   double arc_resistance = 0.1;       // [Ω] > 0
   double extinction_current = 0.01;  // [A] >= 0; V_arc + R_arc·I_ext < threshold
-  double recovery_time = 0.0;        // [s] >= 0 (native only: ngspice's switches have none)
+  double recovery_time = 0.0;        // [s] >= 0 (ngspice: XSPICE parts, through its executable)
   // Its state at t = 0 where a transient goes on from an earlier one (docs/model.md §14.5):
   // burning with this sign (±1; 0: not), or held by a recovery begun before until
-  // held_until (> 0, native only; 0: not held).
+  // held_until (> 0; 0: not held).
   int burning_at_start = 0;
   double held_until = 0.0;  // [s]
   double extinction_voltage() const { return arc_voltage + arc_resistance * extinction_current; }
