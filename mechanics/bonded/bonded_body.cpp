@@ -142,10 +142,6 @@ BondedBody::BondedBody(const Packing& packing, const BondedBodySettings& setting
   bond_n0y_.resize(nb);
   bond_eta_a_.resize(nb);
   bond_eta_b_.resize(nb);
-  bond_fx_.assign(nb, 0.0);
-  bond_fy_.assign(nb, 0.0);
-  bond_ti_.assign(nb, 0.0);
-  bond_tj_.assign(nb, 0.0);
   const double zeta = settings.bond_damping_ratio;
   for (std::size_t b = 0; b < nb; ++b) {
     const auto [i, j] = pairs[b];
@@ -185,9 +181,41 @@ BondedBody::BondedBody(const Packing& packing, const BondedBodySettings& setting
   std::vector<std::int32_t> fill(jend_start_.begin(), jend_start_.end() - 1);
   for (std::size_t b = 0; b < nb; ++b)
     jend_bond_[fill[bond_j_[b]]++] = static_cast<std::int32_t>(b);
+  build_slots();
   summed_at_.assign(n, 0);
   select_kernels();
   compute_forces();
+}
+
+void BondedBody::build_slots() {
+  const std::size_t n = size(), nb = bond_count();
+  const std::size_t groups = (n + kLanes - 1) / kLanes;
+  group_width_.assign(groups, 0);
+  group_base_.assign(groups + 1, 0);
+  group_first_i_.assign(groups, INT32_MAX);
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::size_t g = p / kLanes;
+    group_width_[g] = std::max<std::int32_t>(group_width_[g], std::int32_t(bonds_of(p)));
+    if (jend_start_[p] < jend_start_[p + 1])
+      group_first_i_[g] = std::min(group_first_i_[g], bond_i_[jend_bond_[jend_start_[p]]]);
+  }
+  for (std::size_t g = 0; g < groups; ++g)
+    group_base_[g + 1] = group_base_[g] + std::int32_t(kLanes) * group_width_[g];
+  // Slot values: 2b for bond b's i end, 2b + 1 for its j end; unused slots 2·nb, whose
+  // loads are −0.0: added to any x it gives x (also x = +0.0), the same bits as a sum
+  // without it.
+  const auto unused = std::int32_t(2 * nb);
+  slot_end_.assign(std::size_t(group_base_[groups]), unused);
+  for (std::size_t p = 0; p < n; ++p) {
+    std::int32_t slot = group_base_[p / kLanes] + std::int32_t(p % kLanes);
+    for (std::int32_t e = jend_start_[p]; e < jend_start_[p + 1]; ++e, slot += kLanes)
+      slot_end_[std::size_t(slot)] = 2 * jend_bond_[e] + 1;
+    for (std::int32_t b = iend_start_[p]; b < iend_start_[p + 1]; ++b, slot += kLanes)
+      slot_end_[std::size_t(slot)] = 2 * b;
+  }
+  end_fx_.assign(2 * nb + 1, -0.0);
+  end_fy_.assign(2 * nb + 1, -0.0);
+  end_tq_.assign(2 * nb + 1, -0.0);
 }
 
 BeamStiffness BondedBody::bond_stiffness(std::size_t b) const {
@@ -276,7 +304,7 @@ struct BondPassData {
   const int *bi, *bj;
   const double *len, *ka, *kb, *n0x, *n0y, *eta_a, *eta_b;
   const double *x, *y, *c, *s, *vx, *vy, *w;
-  double *fx, *fy, *ti, *tj;
+  double *fx, *fy, *tq;  // per bond end (2b: i, 2b + 1: j)
 };
 
 // Bonds [begin, end), vectorised: the two particles' states gathered lane by lane, the
@@ -304,8 +332,7 @@ template <bool kBondDamping>
   const double* __restrict w = d.w;
   double* __restrict fx = d.fx;
   double* __restrict fy = d.fy;
-  double* __restrict ti = d.ti;
-  double* __restrict tj = d.tj;
+  double* __restrict tq = d.tq;
   // simd: the bonds are independent (each writes its own slots); with -fno-math-errno
   // (mechanics/CMakeLists.txt) sqrt has no error branch and the loop vectorises.
   BONDED_OMP("omp simd")
@@ -319,10 +346,13 @@ template <bool kBondDamping>
     } else {
       l = beam_end_loads<false>(k, n0x[b], n0y[b], x[i], y[i], c[i], s[i], x[j], y[j], c[j], s[j]);
     }
-    fx[b] = l.fx;
-    fy[b] = l.fy;
-    ti[b] = l.torque_i;
-    tj[b] = l.torque_j;
+    // End 2b is i, 2b + 1 is j (the force negated: exact).
+    fx[2 * b] = l.fx;
+    fx[2 * b + 1] = -l.fx;
+    fy[2 * b] = l.fy;
+    fy[2 * b + 1] = -l.fy;
+    tq[2 * b] = l.torque_i;
+    tq[2 * b + 1] = l.torque_j;
   }
 }
 
@@ -356,7 +386,7 @@ void thread_share(std::ptrdiff_t n, std::ptrdiff_t& begin, std::ptrdiff_t& end) 
 
 // The particle passes work in chunks of this many particles: the chunk's resultants are
 // summed, then kicked and drifted while its arrays are still in the L1 cache.
-constexpr std::ptrdiff_t kChunk = 256;
+constexpr std::ptrdiff_t kChunk = 256;  // a multiple of kLanes
 
 // The particles' arrays for the passes over particles (each iteration touches its own
 // particle only: `omp simd` vectorises them).
@@ -473,21 +503,131 @@ inline void move_particles(std::ptrdiff_t begin, std::ptrdiff_t end, const Parti
 
 }  // namespace
 
-// Called inside a parallel region, on this thread's share of the bonds. No barrier: the
-// caller puts one before anything that reads the loads.
+// The arrays a particle's resultant is summed from, and where it goes.
+struct BondedBody::GatherData {
+  const std::int32_t *width, *base;        // per group of kLanes particles
+  const std::int32_t* slot_end;            // the bond end each slot takes
+  const double *fx, *fy, *tq;              // the bond ends' loads
+  const double *ext_fx, *ext_fy, *ext_tq;  // external loads
+  std::uint32_t* stamp;                    // particle p's resultant is summed iff stamp[p] == now
+  std::uint32_t now;
+  double *out_fx, *out_fy, *out_tq;
+};
+
+BondedBody::GatherData BondedBody::gather_data(std::uint32_t now) const {
+  return {group_width_.data(),
+          group_base_.data(),
+          slot_end_.data(),
+          end_fx_.data(),
+          end_fy_.data(),
+          end_tq_.data(),
+          ext_fx_.data(),
+          ext_fy_.data(),
+          ext_tq_.data(),
+          summed_at_.data(),
+          now,
+          fx_.data(),
+          fy_.data(),
+          tq_.data()};
+}
+
+namespace {
+
+constexpr std::ptrdiff_t kLanes = BondedBody::kLanes;
+
+// Particles [begin, end) not summed yet (stamp ≠ now), one at a time: the external load,
+// then the bond ends of the particle's slots in order (where it is the j end, then where
+// it is the i end: bond order; the unused slots' −0.0 last).
+[[gnu::optimize("no-tree-vectorize")]] void gather_kernel(std::ptrdiff_t begin, std::ptrdiff_t end,
+                                                          const BondedBody::GatherData& g) {
+  const double* __restrict lfx = g.fx;
+  const double* __restrict lfy = g.fy;
+  const double* __restrict ltq = g.tq;
+  for (std::ptrdiff_t p = begin; p < end; ++p) {
+    if (g.stamp[p] == g.now) continue;  // summed already (the bond pass, a contact's add_force)
+    double fx = g.ext_fx[p], fy = g.ext_fy[p], tq = g.ext_tq[p];
+    const std::ptrdiff_t group = p / kLanes, width = g.width[group];
+    const std::int32_t* slot = g.slot_end + g.base[group] + p % kLanes;
+    for (std::ptrdiff_t k = 0; k < width; ++k) {
+      const std::int32_t e = slot[k * kLanes];
+      fx += lfx[e];
+      fy += lfy[e];
+      tq += ltq[e];
+    }
+    g.out_fx[p] = fx;
+    g.out_fy[p] = fy;
+    g.out_tq[p] = tq;
+  }
+}
+
+// Whole groups [group_begin, group_end), none summed yet: the same sums, the kLanes
+// particles of a group side by side (vectors, the bond ends' loads gathered lane by lane;
+// one loop trip per slot row, no branch per particle), then stamped.
+BONDED_CLONES void gather_groups(std::ptrdiff_t group_begin, std::ptrdiff_t group_end,
+                                 const BondedBody::GatherData& g) {
+  const double* __restrict lfx = g.fx;
+  const double* __restrict lfy = g.fy;
+  const double* __restrict ltq = g.tq;
+  for (std::ptrdiff_t group = group_begin; group < group_end; ++group) {
+    const std::ptrdiff_t p0 = group * kLanes, width = g.width[group];
+    const std::int32_t* __restrict slot = g.slot_end + g.base[group];
+    double fx[kLanes], fy[kLanes], tq[kLanes];
+    for (std::ptrdiff_t l = 0; l < kLanes; ++l) {
+      fx[l] = g.ext_fx[p0 + l];
+      fy[l] = g.ext_fy[p0 + l];
+      tq[l] = g.ext_tq[p0 + l];
+    }
+    for (std::ptrdiff_t k = 0; k < width; ++k)
+      for (std::ptrdiff_t l = 0; l < kLanes; ++l) {
+        const std::int32_t e = slot[k * kLanes + l];
+        fx[l] += lfx[e];
+        fy[l] += lfy[e];
+        tq[l] += ltq[e];
+      }
+    for (std::ptrdiff_t l = 0; l < kLanes; ++l) {
+      g.out_fx[p0 + l] = fx[l];
+      g.out_fy[p0 + l] = fy[l];
+      g.out_tq[p0 + l] = tq[l];
+      g.stamp[p0 + l] = g.now;
+    }
+  }
+}
+
+}  // namespace
+
+// Called inside a parallel region: the bonds whose i end is in this thread's share of the
+// particles, a chunk of particles at a time; after each chunk, the resultants of its
+// groups whose bonds are all done are summed while their loads are still in the cache
+// (stamped `now`). Every bond of particle p has its i end at or below p, so p's bonds are
+// done with its chunk, unless one has its i end in an earlier thread's share: those
+// groups are summed later (their stamp is not `now`). No barrier: the caller puts one
+// before anything that reads other particles' loads.
 template <bool kBondDamping>
-void BondedBody::bond_pass() {
+void BondedBody::bond_pass(std::uint32_t now) {
   const BondPassData d{bond_i_.data(),     bond_j_.data(),   bond_len_.data(), bond_ka_.data(),
                        bond_kb_.data(),    bond_n0x_.data(), bond_n0y_.data(), bond_eta_a_.data(),
                        bond_eta_b_.data(), x_.data(),        y_.data(),        co_.data(),
                        si_.data(),         vx_.data(),       vy_.data(),       w_.data(),
-                       bond_fx_.data(),    bond_fy_.data(),  bond_ti_.data(),  bond_tj_.data()};
+                       end_fx_.data(),     end_fy_.data(),   end_tq_.data()};
+  const GatherData g = gather_data(now);
   std::ptrdiff_t begin = 0, end = 0;
-  thread_share(static_cast<std::ptrdiff_t>(bond_i_.size()), begin, end);
-  if constexpr (kBondDamping)
-    bond_kernel_damped(begin, end, d);
-  else
-    bond_kernel_undamped(begin, end, d);
+  thread_share(static_cast<std::ptrdiff_t>(size()), begin, end);
+  for (std::ptrdiff_t c = begin; c < end; c += kChunk) {
+    const std::ptrdiff_t e = std::min(end, c + kChunk);
+    const std::ptrdiff_t b0 = iend_start_[c], b1 = iend_start_[e];
+    if constexpr (kBondDamping)
+      bond_kernel_damped(b0, b1, d);
+    else
+      bond_kernel_undamped(b0, b1, d);
+    // Shares and chunks start at multiples of kLanes: only the last group can be partial.
+    const std::ptrdiff_t g_end = e / kLanes;
+    for (std::ptrdiff_t group = c / kLanes; group < g_end;) {
+      std::ptrdiff_t run = group;
+      while (run < g_end && group_first_i_[run] >= begin) ++run;
+      gather_groups(group, run, g);
+      group = run + 1;  // group `run` waits for another thread's bonds
+    }
+  }
 }
 
 void BondedBody::fresh_stamps() {
@@ -502,77 +642,13 @@ void BondedBody::begin_evaluation() {
   resultants_pending_ = true;
 }
 
-namespace {
-
-// The arrays a particle's resultant is summed from, and where it goes.
-struct GatherData {
-  const std::int32_t *jstart, *jbond, *istart;
-  const double *fx, *fy, *ti, *tj;         // the bonds' loads
-  const double *ext_fx, *ext_fy, *ext_tq;  // external loads
-  const std::uint32_t* stamp;
-  std::uint32_t now;
-  double *out_fx, *out_fy, *out_tq;
-};
-
-// Particles [begin, end) not summed yet (stamp ≠ now): the external load, then the bonds
-// where p is the j end (the force negated: the same bits as adding a stored negative),
-// then those where it is the i end: bond order.
-// Not vectorised: the sums are in order (a vector "fold-left" reduction only adds set-up).
-[[gnu::optimize("no-tree-vectorize")]] void gather_kernel(std::ptrdiff_t begin, std::ptrdiff_t end,
-                                                          const GatherData& g) {
-  const std::int32_t* __restrict jstart = g.jstart;
-  const std::int32_t* __restrict jbond = g.jbond;
-  const std::int32_t* __restrict istart = g.istart;
-  const double* __restrict lfx = g.fx;
-  const double* __restrict lfy = g.fy;
-  const double* __restrict lti = g.ti;
-  const double* __restrict ltj = g.tj;
-  const double* __restrict efx = g.ext_fx;
-  const double* __restrict efy = g.ext_fy;
-  const double* __restrict etq = g.ext_tq;
-  const std::uint32_t* __restrict stamp = g.stamp;
-  double* __restrict ofx = g.out_fx;
-  double* __restrict ofy = g.out_fy;
-  double* __restrict otq = g.out_tq;
-  const std::uint32_t now = g.now;
-  for (std::ptrdiff_t p = begin; p < end; ++p) {
-    if (stamp[p] == now) continue;  // summed already (a contact's add_force)
-    double fx = efx[p], fy = efy[p], tq = etq[p];
-    const std::int32_t j_end = jstart[p + 1];
-    for (std::int32_t e = jstart[p]; e < j_end; ++e) {
-      const std::int32_t b = jbond[e];
-      fx += -lfx[b];
-      fy += -lfy[b];
-      tq += ltj[b];
-    }
-    const std::int32_t i_end = istart[p + 1];
-    for (std::int32_t b = istart[p]; b < i_end; ++b) {
-      fx += lfx[b];
-      fy += lfy[b];
-      tq += lti[b];
-    }
-    ofx[p] = fx;
-    ofy[p] = fy;
-    otq[p] = tq;
-  }
-}
-
-}  // namespace
-
-void BondedBody::gather_range(std::ptrdiff_t begin, std::ptrdiff_t end) const {
-  const GatherData g{jend_start_.data(), jend_bond_.data(), iend_start_.data(), bond_fx_.data(),
-                     bond_fy_.data(),    bond_ti_.data(),   bond_tj_.data(),    ext_fx_.data(),
-                     ext_fy_.data(),     ext_tq_.data(),    summed_at_.data(),  evaluation_,
-                     fx_.data(),         fy_.data(),        tq_.data()};
-  gather_kernel(begin, end, g);
+void BondedBody::gather_range(std::ptrdiff_t begin, std::ptrdiff_t end, std::uint32_t now) const {
+  gather_kernel(begin, end, gather_data(now));
 }
 
 void BondedBody::settle(std::span<const int> particles) {
   if (!resultants_pending_) return;
-  const GatherData g{jend_start_.data(), jend_bond_.data(), iend_start_.data(), bond_fx_.data(),
-                     bond_fy_.data(),    bond_ti_.data(),   bond_tj_.data(),    ext_fx_.data(),
-                     ext_fy_.data(),     ext_tq_.data(),    summed_at_.data(),  evaluation_,
-                     fx_.data(),         fy_.data(),        tq_.data()};
+  const GatherData g = gather_data(evaluation_);
   for (const int i : particles) {
     gather_kernel(i, i + 1, g);
     summed_at_[i] = evaluation_;
@@ -627,7 +703,7 @@ void BondedBody::kick_drift(double h, double dt) {
 }
 
 template <bool kGlobalDamping>
-void BondedBody::gather_kick(double h2, double h1, double dt) {
+void BondedBody::gather_kick(double h2, double h1, double dt, std::uint32_t now) {
   const ParticlePassData d{x_.data(),  y_.data(),      th_.data(),     co_.data(),   si_.data(),
                            vx_.data(), vy_.data(),     w_.data(),      fx_.data(),   fy_.data(),
                            tq_.data(), inv_mx_.data(), inv_my_.data(), inv_j_.data()};
@@ -635,7 +711,7 @@ void BondedBody::gather_kick(double h2, double h1, double dt) {
   thread_share(static_cast<std::ptrdiff_t>(size()), begin, end);
   for (std::ptrdiff_t c = begin; c < end; c += kChunk) {
     const std::ptrdiff_t e = std::min(end, c + kChunk);
-    gather_range(c, e);
+    gather_range(c, e, now);
     if (h2 == 0.0) continue;  // resultants only
     if (dt > 0.0)
       move_particles<kGlobalDamping>(c, e, d, ParticleMove::kick_kick_drift, h2, h1, dt,
@@ -699,7 +775,7 @@ void BondedBody::add_bond_virial(std::span<double> sxx, std::span<double> sxy,
     const double dx = x_[j] - x_[i], dy = y_[j] - y_[i];
     const double share_i = radius_[i] / (radius_[i] + radius_[j]);
     const double share_j = 1.0 - share_i;
-    const double fx = bond_fx_[b], fy = bond_fy_[b];  // on i; on j: minus
+    const double fx = end_fx_[2 * b], fy = end_fy_[2 * b];  // on i; on j: minus
     // i: r = share_i·d, f;  j: r = −share_j·d, −f: the same sign of f ⊗ d on both.
     sxx[i] += fx * dx * share_i;
     sxy[i] += fx * dy * share_i;
@@ -716,9 +792,9 @@ void BondedBody::compute_forces() {
   begin_evaluation();
   const int nt = threads();
   BONDED_OMP("omp parallel num_threads(nt)") {
-    (this->*bond_pass_)();
+    (this->*bond_pass_)(evaluation_);
     BONDED_OMP("omp barrier")
-    (this->*gather_kick_)(0.0, 0.0, 0.0);
+    (this->*gather_kick_)(0.0, 0.0, 0.0, evaluation_);
   }
   (void)nt;
   resultants_pending_ = false;
@@ -729,7 +805,7 @@ void BondedBody::compute_bond_loads(ParticleShareTask then) {
   begin_evaluation();
   const int nt = threads();
   BONDED_OMP("omp parallel num_threads(nt)") {
-    (this->*bond_pass_)();
+    (this->*bond_pass_)(evaluation_);
     if (then.run) {
       BONDED_OMP("omp barrier")  // the task may sum any particle's resultant
       run_share_task(then);
@@ -744,10 +820,18 @@ void BondedBody::step() {
 }
 
 void BondedBody::run(long long steps) {
+  // Each step's evaluation has its own stamp (evaluation_ + 1 + s): at most 2^30 at a time,
+  // so that the counter cannot wrap inside.
+  constexpr long long kMaxSteps = 1ll << 30;
+  for (; steps > kMaxSteps; steps -= kMaxSteps) run(kMaxSteps);
   if (steps <= 0) return;
   if (forces_stale_) compute_forces();
   settle_resultants();
-  fresh_stamps();  // no particle counts as summed in the evaluations below
+  if (evaluation_ > UINT32_MAX - std::uint32_t(steps) - 1u) {
+    std::fill(summed_at_.begin(), summed_at_.end(), 0u);
+    evaluation_ = 0;
+  }
+  const std::uint32_t first_stamp = evaluation_ + 1;
   const int nt = threads();
   const double dt = dt_, h = 0.5 * dt_;
   // One parallel region for all the steps: each pass ends in the barrier the next pass
@@ -755,14 +839,16 @@ void BondedBody::run(long long steps) {
   BONDED_OMP("omp parallel num_threads(nt)") {
     (this->*kick_drift_)(h, dt);
     for (long long s = 0; s < steps; ++s) {
+      const std::uint32_t now = first_stamp + std::uint32_t(s);
       BONDED_OMP("omp barrier")  // positions drifted
-      (this->*bond_pass_)();
+      (this->*bond_pass_)(now);
       BONDED_OMP("omp barrier")  // bond loads done
       const bool last = s + 1 == steps;
-      (this->*gather_kick_)(h, h, last ? 0.0 : dt);
+      (this->*gather_kick_)(h, h, last ? 0.0 : dt, now);
     }
   }
   (void)nt;
+  evaluation_ = first_stamp + std::uint32_t(steps) - 1;
   for (long long s = 0; s < steps; ++s) time_ += dt;
   steps_ += steps;
 }

@@ -7,22 +7,27 @@
 // persist (no decohesion yet). They are sorted by (i, j), and the packing numbers its
 // disks in spatial cell order, so a bond's two particles are close in memory.
 //
-// The force loop, the hot loop, is two passes with no per-bond branch or indirect call:
-//  1. per bond (in parallel, vectorised): the beam's loads into the bond's own slots (force
-//     on i, torque on i, torque on j; the force on j is minus that on i);
-//  2. per particle (in parallel): the external load plus its bonds' loads, in bond order
-//     (the bonds where it is the j end, through an index list built at set-up, then those
-//     where it is the i end, a contiguous range: bonds are sorted by (i, j)), and the
-//     velocity Verlet kick, in chunks that stay in the L1 cache.
+// The force loop, the hot loop, has no per-bond branch or indirect call:
+//  1. per bond (in parallel, vectorised): the beam's loads on its two ends into the bond's
+//     own slots (force and torque on i, and on j: minus the force, its own torque);
+//  2. per particle: the external load plus its bonds' loads, in bond order (the bonds
+//     where it is the j end, then those where it is the i end: bonds are sorted by (i, j)),
+//     read through a table of bond ends laid out 8 particles side by side, so that 8 sums
+//     are one vector and a particle's varying bond count costs no branch. A particle's
+//     bonds all have their i end at or below it, so the bond pass sums each chunk of
+//     particles right after its bonds, while their loads are in the cache (those bonded
+//     to another thread's particles after the pass);
+//  3. per particle (in parallel): the velocity Verlet kick and drift, in chunks that stay
+//     in the L1 cache.
 // Every sum is over a fixed sequence whatever the thread count, so results are bit for bit
 // the same for any number of threads (and from run to run). Whether bond damping and
 // global damping run is a template parameter, chosen once when the settings are made.
 //
 // Deferred resultants (for a model that steps by phases, the elastic bearing):
-// compute_bond_loads() runs pass 1 only; each particle's resultant is summed when it is
-// first needed — by add_force() for that particle (a contact), resultant(), or, for all
-// the rest, inside the next kick_and_drift()'s own pass, so the step makes one pass over
-// the particles instead of two. The sums are the same, in the same order, as
+// compute_bond_loads() runs passes 1 and 2 (the sums it can do in its own pass); the rest
+// of the resultants are summed when first needed — by add_force() for that particle (a
+// contact), resultant(), or, for all the rest, inside the next kick_and_drift()'s own
+// pass. The sums are the same, in the same order, as
 // compute_forces()'s: the results do not depend on which path ran.
 //
 // Orientation: each particle carries θ (reported) and the unit vector (cos θ, sin θ) that
@@ -199,12 +204,17 @@ class BondedBody {
   // The number of threads the passes run on (1 below a thousand particles).
   int thread_count() const { return threads(); }
   // The share [begin, end) of the particles thread t of nt moves in every pass.
+  // Shares are whole groups of kLanes particles (the last one may be short).
   static void share_of(std::ptrdiff_t n, int t, int nt, std::ptrdiff_t& begin,
                        std::ptrdiff_t& end) {
-    const std::ptrdiff_t q = n / nt, r = n % nt;
-    begin = t * q + std::min<std::ptrdiff_t>(t, r);
-    end = begin + q + (t < r ? 1 : 0);
+    const std::ptrdiff_t groups = (n + kLanes - 1) / kLanes;
+    const std::ptrdiff_t q = groups / nt, r = groups % nt;
+    const std::ptrdiff_t first = t * q + std::min<std::ptrdiff_t>(t, r);
+    begin = std::min(n, first * kLanes);
+    end = std::min(n, (first + q + (t < r ? 1 : 0)) * kLanes);
   }
+  // Particles are summed in groups of this many, side by side (see the slots below).
+  static constexpr std::ptrdiff_t kLanes = 8;
   // A prescribed pose and velocity (a particle carried by a rigid body): (c, s) =
   // (cos θ, sin θ), given so that a caller moving many particles by one angle computes
   // them once.
@@ -241,9 +251,14 @@ class BondedBody {
   double spectral_time_step(int iterations = 400) const;
   BondedEnergy energy() const;
 
+ public:
+  struct GatherData;  // the gather kernels' view of the arrays (bonded_body.cpp)
+
  private:
+  GatherData gather_data(std::uint32_t now) const;
+  // The bonds of this thread's particles, and the resultants they complete (stamped now).
   template <bool kBondDamping>
-  void bond_pass();
+  void bond_pass(std::uint32_t now);
   template <bool kGlobalDamping>
   void kick_drift(double h, double dt);
   template <bool kGlobalDamping>
@@ -251,16 +266,21 @@ class BondedBody {
   // Resultants (those not summed yet), then the second half kick h2 and, when dt > 0, the
   // next step's first half kick h1 and drift (fused: one pass and one barrier less per
   // step; the arithmetic is the same as in separate passes). h2 = 0: resultants only.
+  // `now`: the evaluation's stamp.
   template <bool kGlobalDamping>
-  void gather_kick(double h2, double h1, double dt);
-  // The deferred resultants of particles [begin, end) that are not summed yet.
-  void gather_range(std::ptrdiff_t begin, std::ptrdiff_t end) const;
+  void gather_kick(double h2, double h1, double dt, std::uint32_t now);
+  // The deferred resultants of particles [begin, end) that are not summed yet (stamp ≠ now).
+  void gather_range(std::ptrdiff_t begin, std::ptrdiff_t end, std::uint32_t now) const;
+  void gather_range(std::ptrdiff_t begin, std::ptrdiff_t end) const {
+    gather_range(begin, end, evaluation_);
+  }
   void gather_one(std::size_t i) const;
   void settle_resultants() const;                      // every deferred resultant, now (parallel)
   void run_share_task(const ParticleShareTask& task);  // inside a region: this thread's share
   void begin_evaluation();  // a new set of bond loads: every resultant is deferred
   void fresh_stamps();      // no particle counts as summed
   void select_kernels();
+  void build_slots();  // the slot layout, from the incidence
   int threads() const;
 
   BondedBodySettings settings_;
@@ -277,9 +297,19 @@ class BondedBody {
   std::vector<std::pair<int, int>> cut_bonds_;
   std::vector<double> bond_len_, bond_ka_, bond_kb_, bond_n0x_, bond_n0y_;
   std::vector<double> bond_eta_a_, bond_eta_b_;  // damper time constants [s]
-  // The loads of bond b on its ends, one array each (vector stores in the bond pass): the
-  // force on i (on j: its negative), the torque on i, the torque on j.
-  std::vector<double> bond_fx_, bond_fy_, bond_ti_, bond_tj_;
+  // The loads of bond b on its ends, one array per component (vector stores in the bond
+  // pass): end 2b is i, 2b + 1 is j (the force on j is minus that on i); end 2·nb is an
+  // unused slot's −0.0.
+  std::vector<double> end_fx_, end_fy_, end_tq_;
+  // The slots: the bond ends each particle sums, in its order (its bonds where it is the j
+  // end, then where it is the i end: bond order), the kLanes particles of a group side by
+  // side: particle p's k-th is slot_end_[group_base_[p / kLanes] + k·kLanes + p % kLanes]
+  // (a sliced ELLPACK layout). A group has as many rows as its particle with most bonds;
+  // the others' extra slots name end 2·nb. A group's sums are then kLanes-wide vector adds,
+  // one per row (no branch per particle or bond).
+  std::vector<std::int32_t> group_width_, group_base_;
+  std::vector<std::int32_t> group_first_i_;  // lowest i end of the group's j-end bonds
+  std::vector<std::int32_t> slot_end_;
   // Incidence, in bond order: particle p is the j end of bonds jend_bond_[jend_start_[p]
   // .. jend_start_[p+1]) and the i end of bonds [iend_start_[p], iend_start_[p+1]) (all of
   // its j-end bonds come first: their i is below p).
@@ -292,10 +322,10 @@ class BondedBody {
   double dt_ = 1e-8, time_ = 0.0;
   long long steps_ = 0;
   bool forces_stale_ = true;
-  void (BondedBody::*bond_pass_)() = nullptr;
+  void (BondedBody::*bond_pass_)(std::uint32_t) = nullptr;
   void (BondedBody::*kick_drift_)(double, double) = nullptr;
   void (BondedBody::*kick_only_)(double) = nullptr;
-  void (BondedBody::*gather_kick_)(double, double, double) = nullptr;
+  void (BondedBody::*gather_kick_)(double, double, double, std::uint32_t) = nullptr;
 };
 
 }  // namespace bearingsim::mechanics
