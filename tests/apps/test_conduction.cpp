@@ -110,7 +110,8 @@ TEST(HertzConstrictionRun, LoadExponentOfCleanMetalAndOfABoundaryFilm) {
   // law is a power law only on average: from 6 to 12 kN the balls at ±80° gain 2.3–3.2× their
   // load where the one at 0° doubles, which steepens the fall by about 0.02 (clean: −0.357).
   auto R = [](const json& s) { return s["electrical"]["R_mean_ohm"].get<double>(); };
-  // (The equilibrium start's KINSOL solve does not converge below about 5 kN: 6 and 12 kN.)
+  // The scene's 6 kN and its double (the equilibrium start's static solve converges at any
+  // load: StaticLoads.RigidStaticConvergesAndBalancesFrom300NTo4kN).
   const json clean_low = run_static({}, "clean_low");
   const json clean_high = run_static({"load.Fr=-12000.0"}, "clean_high");
   const double clean = std::log(R(clean_high) / R(clean_low)) / std::log(2.0);
