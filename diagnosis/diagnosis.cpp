@@ -308,7 +308,9 @@ ImpactTiming impact_timing(std::span<const double> times_s, double expected_hz, 
   if (!(span * expected_hz > 1.0)) return t;
   t.timed = true;
   const double half = std::max(tolerance * expected_hz, span > 0.0 ? 1.0 / span : 0.0);
-  const double low = expected_hz - half, high = expected_hz + half;
+  // Not below 1/span: there the phases of any times cover less than a turn and line up (a
+  // cluster of 9 impacts over 32 ms against FTF, 31.4 ± 30.9 Hz, had r = 0.999 at 0.6 Hz).
+  const double low = std::max(expected_hz - half, 1.0 / span), high = expected_hz + half;
   const double step = span > 0.0 ? 1.0 / (20.0 * span) : high - low;
   for (double f = low; f <= high + 0.5 * step; f += step) {
     std::complex<double> sum = 0.0;
@@ -323,10 +325,10 @@ ImpactTiming impact_timing(std::span<const double> times_s, double expected_hz, 
   const double N = double(times_s.size()), R = N * t.resultant;
   const double p_one = std::clamp(
       std::exp(std::sqrt(1.0 + 4.0 * N + 4.0 * (N * N - R * R)) - (1.0 + 2.0 * N)), 0.0, 1.0);
-  // The largest of a scan over 2·half: Davies' up-crossing bound for the Rayleigh statistic
+  // The largest of a scan over [low, high]: Davies' up-crossing bound for the Rayleigh statistic
   // Z = −ln p of times spread over `span` (the phase's rate of change has standard deviation
-  // 2π·span/√12), P(max Z > z) ≤ p + 2·half·span·√(π/3)·√z·p (docs/model.md §11.3).
-  const double scanned = 2.0 * half * span;
+  // 2π·span/√12), P(max Z > z) ≤ p + (high − low)·span·√(π/3)·√z·p (docs/model.md §11.3).
+  const double scanned = (high - low) * span;
   t.p_value = p_one > 0.0 ? std::min(1.0, p_one * (1.0 + std::sqrt(std::numbers::pi / 3.0) *
                                                              scanned * std::sqrt(-std::log(p_one))))
                           : 0.0;
@@ -377,6 +379,7 @@ Diagnosis diagnose_against_baseline(std::span<const double> samples,
         impact_times(squared_envelope(samples), rate_hz, d.envelope_impact_threshold, +1);
   }
   d.detected.clear();
+  LineResult* unconfirmed_shaft = nullptr;
   for (LineResult& r : d.lines) {
     if (r.status == "unresolved") continue;
     const bool direct = r.spec.spectrum == SpectrumKind::direct;
@@ -396,9 +399,13 @@ Diagnosis diagnose_against_baseline(std::span<const double> samples,
         impact_timing(d.envelope_impact_times_s, r.spec.expected_hz, settings.tolerance);
     bool found = false;
     if (direct) {
-      // A load turning with the shaft: the line stands, is confirmed and rose.
-      found = r.fundamental.snr_db >= settings.threshold_db && confirmed &&
-              r.rise_db >= settings.rise_db;
+      // A load turning with the shaft: the line stands and rose over the baseline. No
+      // harmonic is asked for: the rise is the confirmation, and a rotating load's R(t) is
+      // nearly a sine (an unbalance of a tenth of the load: 2x at 6 % of 1x, at the
+      // spectrum's floor; docs/model.md §11.3). Without one it may yet be a strike's gate
+      // (below).
+      found = r.fundamental.snr_db >= settings.threshold_db && r.rise_db >= settings.rise_db;
+      if (found && !confirmed) unconfirmed_shaft = &r;
     } else {
       // A defect that strikes: impacts beyond the baseline, timed at the line.
       auto timed = [&](const ImpactTiming& t) {
@@ -417,6 +424,16 @@ Diagnosis diagnose_against_baseline(std::span<const double> samples,
     r.status = found ? "detected" : "not_detected";
   }
   explain_sidebands(d, f);
+  // Strikes kept to the load zone by the shaft (an inner-race spall) lift R once a turn: a
+  // line at the shaft of their own, whose harmonics may lie below the floor. Beside a
+  // detected strike, a shaft line without a harmonic is taken as the strikes' gate.
+  if (unconfirmed_shaft)
+    for (const LineResult& r : d.lines)
+      if (r.detected() && r.spec.spectrum == SpectrumKind::envelope) {
+        unconfirmed_shaft->status = "not_detected";
+        unconfirmed_shaft->reason = "no harmonic, beside the strikes of " + r.spec.name;
+        break;
+      }
   for (const LineResult& r : d.lines)
     if (r.detected()) d.detected.push_back(r.spec.name);
   d.faults = faults_of(d.detected);

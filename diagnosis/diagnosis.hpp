@@ -90,11 +90,11 @@ struct DiagnosisSettings {
   // The squared envelope |z|² (Randall and Antoni's recommendation: it weighs the impacts
   // above the noise between them), else |z|.
   bool squared_envelope = true;
-  // Against a baseline (docs/model.md §11.3): shaft is detected when it also rose rise_db
-  // over the baseline; a line of a defect that strikes (FTF, BPFO, BPFI, BSF, 2xBSF) when
-  // at least min_impacts impacts (excursions beyond everything the baseline showed, of the
-  // signal or of its band's squared envelope) are timed at it with a Rayleigh probability
-  // below impact_alpha / 2 (two tests).
+  // Against a baseline (docs/model.md §11.3): shaft is detected when it stands threshold_db
+  // and rose rise_db over the baseline (no harmonic asked for); a line of a defect that strikes
+  // (FTF, BPFO, BPFI, BSF, 2xBSF) when at least min_impacts impacts (excursions beyond everything
+  // the baseline showed, of the signal or of its band's squared envelope) are timed at it with a
+  // Rayleigh probability below impact_alpha / 2 (two tests).
   double rise_db = 6.0;
   int min_impacts = 5;
   double impact_alpha = 1e-3;

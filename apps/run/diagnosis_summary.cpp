@@ -121,8 +121,9 @@ json diagnosis_summary(std::span<const double> signal, double rate_hz,
     out["rule"]["impact_window_s"] = s.impact_window_s;
     out["rule"]["text"] =
         "against the baseline: shaft is detected when it stands threshold_db above its floor "
-        "with a harmonic at harmonic_threshold_db and rose rise_db over the baseline's peak in "
-        "the same window; FTF, BPFO, BPFI, BSF, 2xBSF when at least min_impacts impacts (the "
+        "and rose rise_db over the baseline's peak in the same window (no harmonic asked for: "
+        "a rotating load's signal is nearly a sine); FTF, BPFO, BPFI, BSF, 2xBSF when at least "
+        "min_impacts impacts (the "
         "signal averaged over impact_window_s beyond the baseline's extreme so averaged, or the "
         "squared envelope beyond the baseline's largest, in the band where the run's spectral "
         "kurtosis most exceeds the baseline's) are timed at the line (Rayleigh test over "

@@ -317,6 +317,21 @@ TEST(ImpactTiming, ImpactsWithinOnePeriodOfTheLineAreNotTimed) {
   EXPECT_GT(bpfi.resultant, 0.99);  // the scan steps 1/(20·span) = 4 Hz: r ≥ cos(π·2 Hz·span)
 }
 
+TEST(ImpactTiming, TheScanStaysWhereTheTimesCoverATurn) {
+  // Nine envelope impacts of a healthy 6208 on another packing (rolling, 0.1 s) over 32.3 ms,
+  // against FTF (31.44 Hz): the window 31.44 ± 1/span reaches 0.5 Hz, where their phases
+  // cover a sixtieth of a turn and r = 0.999 (p 2e-5: a cage fault in a healthy bearing).
+  // Above 1/span = 30.9 Hz they are spread: r 0.73, p ~0.02.
+  const std::vector<double> t{0.03108, 0.03156, 0.03444, 0.03458, 0.03808,
+                              0.04504, 0.06294, 0.06318, 0.06342};
+  const double span = t.back() - t.front();
+  const ImpactTiming ftf = impact_timing(t, 31.44, 0.02);
+  EXPECT_TRUE(ftf.timed);
+  EXPECT_GE(ftf.frequency_hz, 1.0 / span - 1e-9);
+  EXPECT_LT(ftf.resultant, 0.8);
+  EXPECT_GT(ftf.p_value, 1e-3);
+}
+
 TEST(ImpactTiming, PeriodicImpactsWithMissingBeatsLockAndRandomOnesHoldTheirProbability) {
   // Impacts on every third beat of 432.6 Hz (a spall through the load zone now and then):
   // all in phase, r = 1; Zar's p for N = 10 and R = N: exp(√(1 + 4N) − (1 + 2N)).
@@ -394,6 +409,23 @@ TEST(Baseline, ARotatingLoadIsTheShaftLineThatRoseOverTheBaseline) {
   // at the shaft's phase: timed at the shaft, they name no defect.
   EXPECT_GT(impact_timing(d.impact_times_s, f.shaft_hz, 0.02).resultant,
             line(d, "BPFO").timing.resultant);
+}
+
+TEST(Baseline, ARotatingLoadWithoutHarmonicsIsStillTheShaftLine) {
+  // An unbalance of a tenth of the load modulates R by ±3.3 % nearly as a sine: Holm's
+  // R ∝ Q^(−1/3) on the quasi-static ball loads of the 6208 puts 2x at 6 % of 1x, at the
+  // floor of a 0.1 s run (docs/model.md §11.3). A pure sine here: no harmonic stands, the
+  // line rose over the baseline, and that is the confirmation.
+  const BearingFrequencies f = f6208();
+  std::vector<double> x = varying_compliance(5000, 42);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] *= 1.0 + 0.033 * std::cos(2 * pi * f.shaft_hz * double(i) / rate);
+  const Diagnosis d = diagnose_against_baseline(x, varying_compliance(5000, 142), rate, f);
+  const LineResult& shaft = line(d, "shaft");
+  for (const Peak& h : shaft.harmonics) EXPECT_LT(h.snr_db, d.settings.harmonic_threshold_db);
+  EXPECT_GE(shaft.rise_db, d.settings.rise_db);
+  EXPECT_EQ(d.detected, std::vector<std::string>{"shaft"});
+  EXPECT_EQ(d.faults, std::vector<std::string>{"rotating_load"});
 }
 
 // The chatter of the balls at the load zone's edges, schematically: a lightly loaded ball
