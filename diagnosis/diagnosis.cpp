@@ -281,6 +281,16 @@ std::vector<double> impact_times(std::span<const double> samples, double rate_hz
   return times;
 }
 
+std::vector<double> one_per_event(std::span<const double> times_s, double dead_s) {
+  std::vector<double> events;
+  double last = 0.0;
+  for (double t : times_s) {
+    if (events.empty() || t - last >= dead_s) events.push_back(t);
+    last = t;
+  }
+  return events;
+}
+
 std::vector<double> moving_average(std::span<const double> samples, std::size_t window) {
   if (window <= 1) return {samples.begin(), samples.end()};
   if (samples.size() < window) return {};
@@ -366,7 +376,14 @@ Diagnosis diagnose_against_baseline(std::span<const double> samples,
   const std::vector<double> averaged = moving_average(samples, d.impact_window);
   d.impact_threshold =
       impact_threshold(moving_average(baseline, d.impact_window), settings.impact_sign);
-  d.impact_times_s = impact_times(averaged, rate_hz, d.impact_threshold, settings.impact_sign);
+  // Strikes of one defect come at least a period of its line apart: excursions within half
+  // the shortest line's period are one event (docs/model.md §11.3).
+  double highest_hz = 0.0;
+  for (const LineSpec& l : characteristic_lines(f))
+    highest_hz = std::max(highest_hz, l.expected_hz);
+  const double dead_s = highest_hz > 0.0 ? 0.5 / highest_hz : 0.0;
+  d.impact_times_s = one_per_event(
+      impact_times(averaged, rate_hz, d.impact_threshold, settings.impact_sign), dead_s);
   for (double& t : d.impact_times_s) t += 0.5 * double(d.impact_window - 1) / rate_hz;
   if (d.band.high_hz > d.band.low_hz) {
     auto squared_envelope = [&](std::span<const double> x) {
@@ -375,8 +392,8 @@ Diagnosis diagnose_against_baseline(std::span<const double> samples,
       return e;
     };
     d.envelope_impact_threshold = impact_threshold(squared_envelope(baseline), +1);
-    d.envelope_impact_times_s =
-        impact_times(squared_envelope(samples), rate_hz, d.envelope_impact_threshold, +1);
+    d.envelope_impact_times_s = one_per_event(
+        impact_times(squared_envelope(samples), rate_hz, d.envelope_impact_threshold, +1), dead_s);
   }
   d.detected.clear();
   LineResult* unconfirmed_shaft = nullptr;

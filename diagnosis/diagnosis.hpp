@@ -144,14 +144,19 @@ Diagnosis diagnose(std::span<const double> samples, double rate_hz, const Bearin
 std::vector<double> impact_times(std::span<const double> samples, double rate_hz, double threshold,
                                  int sign = +1);
 
+// One time per event: of impacts that follow each other within `dead_s`, only the first (an
+// event's ringing or chatter crosses a threshold several times, in the same phase of any
+// line, which the Rayleigh test would count as independent strikes).
+std::vector<double> one_per_event(std::span<const double> times_s, double dead_s);
+
 // The mean of each run of `window` consecutive samples (n − window + 1 of them; the samples
 // themselves for window ≤ 1); a run holding a non-finite sample (an open circuit) is infinite.
 std::vector<double> moving_average(std::span<const double> samples, std::size_t window);
 
 // The impacts' timing against one line: the largest resultant over f in
 // f0 ± max(tolerance·f0, 1/span) in steps of a twentieth of 1/span, and its
-// Rayleigh probability (Zar's approximation). Not timed when span·f0 ≤ 1 (the scan would
-// reach 0 Hz, where any times are in phase; docs/model.md §11.3).
+// Rayleigh probability (Zar's approximation); the scan stays above 1/span. Not timed when
+// span·f0 ≤ 1 (the scan would reach 0 Hz, where any times are in phase; docs/model.md §11.3).
 ImpactTiming impact_timing(std::span<const double> times_s, double expected_hz, double tolerance);
 
 // The diagnosis against a baseline (the same bearing, load and speed without the fault;

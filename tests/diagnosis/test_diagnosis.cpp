@@ -332,6 +332,25 @@ TEST(ImpactTiming, TheScanStaysWhereTheTimesCoverATurn) {
   EXPECT_GT(ftf.p_value, 1e-3);
 }
 
+TEST(ImpactTiming, AnEventThatCrossesSeveralTimesCountsOnce) {
+  // The same nine envelope impacts: three events crossed the threshold two or three times
+  // within 0.5 ms (0.24 ms apart at 63 ms), in one phase of any line below 1 kHz. Counted
+  // nine times they time BPFO at p 4.9e-4, below the rule's 5e-4; as the five events they
+  // are (one per half period of BPFI, 1.16 ms), p 0.012.
+  const std::vector<double> t{0.03108, 0.03156, 0.03444, 0.03458, 0.03808,
+                              0.04504, 0.06294, 0.06318, 0.06342};
+  const std::vector<double> events = one_per_event(t, 0.5 / 432.55);
+  EXPECT_EQ(events, (std::vector<double>{0.03108, 0.03444, 0.03808, 0.04504, 0.06294}));
+  EXPECT_LT(impact_timing(t, 283.64, 0.02).p_value, 5e-4);
+  EXPECT_GT(impact_timing(events, 283.64, 0.02).p_value, 5e-3);
+  // A chain of crossings each within the dead time of the last is one event; none is lost
+  // when they are apart.
+  EXPECT_EQ(one_per_event(std::vector<double>{0.010, 0.0108, 0.0116, 0.0124}, 1e-3),
+            std::vector<double>{0.010});
+  EXPECT_EQ(one_per_event(std::vector<double>{0.01, 0.02, 0.03}, 1e-3),
+            (std::vector<double>{0.01, 0.02, 0.03}));
+}
+
 TEST(ImpactTiming, PeriodicImpactsWithMissingBeatsLockAndRandomOnesHoldTheirProbability) {
   // Impacts on every third beat of 432.6 Hz (a spall through the load zone now and then):
   // all in phase, r = 1; Zar's p for N = 10 and R = N: exp(√(1 + 4N) − (1 + 2N)).
