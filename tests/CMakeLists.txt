@@ -9,7 +9,7 @@ include(GoogleTest)
 # the dev preset (sanitizers) runs all but them (`ctest --preset dev`, or `-LE long`).
 # A gtest filter: suite.name patterns joined by ':'.
 set(BEARINGSIM_LONG_TESTS
-    "ReferenceResults.*:RigidStatic.*:RigidDynamic.*:ElasticBearing.*:ElasticStatics.*:BondedCalibration.*:DiagnosisRuns.*:Hertz3dParticleCount.*:Hertz3dRolling.*")
+    "ReferenceResults.*:RigidStatic.*:RigidDynamic.*:ElasticBearing.*:ElasticStatics.*:BondedCalibration.*:DiagnosisRuns.*:Hertz3dParticleCount.*:Hertz3dRolling.*:ConductionConvergence.*")
 # Release only (label `release-only`): what the sanitizers themselves change. ASan keeps
 # freed memory in quarantine (256 MB), so a resident-memory bound means nothing under it.
 # OpenMPI's plugins (dlopen'd, so no name LeakSanitizer could suppress) leak ~120 kB at

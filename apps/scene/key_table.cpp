@@ -384,13 +384,13 @@ std::vector<KeySpec> contact_keys() {
        in_closed(0, 5)},
       {"contact.normal_damping",
        K::string,
-       "\"micro_contact\"",
+       "\"ball_approach\"",
        "-",
-       "What the normal damper of a ball–race micro-contact acts on. micro_contact: the "
-       "contact's own overlap rate, in rolling mostly the rate at which the ball runs over "
-       "the race's particles (the paper; it stiffens a rolling ball by 6 % at 500 rad/s); "
-       "ball_approach: the ball's approach to the race along its ray, projected on the "
-       "contact normal, as on a smooth race (6208_physical_dynamic.toml; docs/model.md §2.4).",
+       "What the normal damper of a ball–race micro-contact acts on. ball_approach: the "
+       "ball's approach to the race along its ray, projected on the contact normal, as on a "
+       "smooth race; micro_contact: the contact's own overlap rate, in rolling mostly the "
+       "rate at which the ball runs over the race's particles (the paper; it lifts a rolling "
+       "ball by 6 % at 500 rad/s, 16 % at 1000 rad/s; docs/model.md §2.4).",
        {"micro_contact", "ball_approach"}},
       {"contact.neighbour_skin",
        K::number,

@@ -270,6 +270,7 @@ const std::map<std::string, std::string>& paper_model_defaults() {
   // The paper's choice for each key whose default is a physical model (docs/model.md §13).
   static const std::map<std::string, std::string> table = {
       {"contact.ball_race_stiffness", "\"paper\""},
+      {"contact.normal_damping", "\"micro_contact\""},
       {"electrical.model", "\"paper\""},
       {"materials.ball", "\"steel\""},
       {"materials.rings", "\"steel\""},

@@ -144,3 +144,75 @@ TEST(HertzConstrictionRun, BadInputNamesTheKey) {
     EXPECT_FALSE(fs::exists(out / "summary.json"));
   }
 }
+
+namespace {
+
+// The rolling bearing's mean resistance by theory: the N = 3/2 discrete rigid-ring loads of
+// the 6208 without clearance (Q_k = Qmax·cos^(3/2) ψ_k, Σ Q_k cos ψ_k = Fr) with the cage at
+// phase φ, each ball Holm's constriction of its inner and outer Hertz ellipses in series,
+// the balls in parallel, averaged over a ball pass (φ uniform over 2π/Z: the cage turns
+// steadily). The centrifugal force (~10 N on the outer contacts) is left out: 0.1 %.
+double ball_pass_mean_resistance(double Fr, double resistivity) {
+  constexpr int Z = 9, phases = 400;
+  double sum = 0.0;
+  for (int p = 0; p < phases; ++p) {
+    const double phi = 2 * pi / Z * (p + 0.5) / phases;
+    double weights = 0.0;
+    for (int k = 0; k < Z; ++k) {
+      const double c = std::cos(phi + 2 * pi * k / Z);
+      if (c > 0.0) weights += std::pow(c, 2.5);
+    }
+    double conductance = 0.0;
+    for (int k = 0; k < Z; ++k) {
+      const double c = std::cos(phi + 2 * pi * k / Z);
+      if (!(c > 0.0)) continue;
+      const double Q = Fr / weights * std::pow(c, 1.5);
+      conductance += 1.0 / (holm_on_hertz(Q, 0.024, +1, resistivity) +
+                            holm_on_hertz(Q, 0.0366, -1, resistivity));
+    }
+    sum += 1.0 / conductance;
+  }
+  return sum / phases;
+}
+
+}  // namespace
+
+TEST(ConductionConvergence, MeanResistanceOfThePhysicalModelsIsTheTheoryAtEveryParticleCount) {
+  // The embedded default scene, the physical models (hertz3d, hertz_constriction, AISI
+  // 52100, the ball_approach damper): the rigid 6208 at 6 kN and 500 rad/s, rolling for
+  // three ball passes after the ramps
+  // (1.5 ms + 3/BPFO), at 13,050, 26,100 and 52,200 ring particles. The mean R is a property
+  // of the bearing, not of the particle size: each within 3 % of the theory's, and within
+  // 3 % of each other (docs/studies.md, "Conduction that converges with the ring particle
+  // size"; the paper's eq. (9) grows by 27–30 % a doubling).
+  const double theory = ball_pass_mean_resistance(6000.0, 1.0 / 4.57e6);
+  EXPECT_NEAR(theory, 66.19e-6, 0.01e-6);  // the closed form's own value, for the record
+  const double duration = 0.0015 + 3.0 / 283.64;
+  double lowest = 1e300, highest = 0.0;
+  for (int particles : {13050, 26100, 52200}) {
+    SCOPED_TRACE(particles);
+    const fs::path out = fresh_dir("conduction_count_" + std::to_string(particles));
+    RunOptions options;
+    options.out_dir = out;
+    options.quiet = true;
+    const Scene scene = Scene::embedded_default({"rings.particles=" + std::to_string(particles),
+                                                 "time.duration=" + std::to_string(duration),
+                                                 "output.interval=0.001", "output.snapshots=[]",
+                                                 "effects.micro_contacts=false"});
+    EXPECT_EQ(scene.string("contact.normal_damping"), "ball_approach");
+    const RunOutcome outcome = run_scene(scene, options);
+    fs::remove_all(out);
+    ASSERT_EQ(outcome.status, "complete") << outcome.error;
+    const json& e = outcome.summary["electrical"];
+    EXPECT_EQ(e["model"], "hertz_constriction");
+    EXPECT_EQ(outcome.summary["ball_race_stiffness"]["model"], "hertz3d");
+    const double R = e["R_mean_ohm"].get<double>();
+    EXPECT_NEAR(R / theory, 1.0, 0.03);
+    lowest = std::min(lowest, R);
+    highest = std::max(highest, R);
+    std::printf("%d ring particles: mean R %.4g µΩ (theory %.4g µΩ, %+.2f %%), %.2f balls\n",
+                particles, R * 1e6, theory * 1e6, 100.0 * (R / theory - 1.0),
+                e["conducting_balls_mean"].get<double>());
+  }
+  EXPECT_LE(highest / lowest - 1.0, 0.03);
+}

@@ -106,11 +106,13 @@ TEST(Scene, PaperModelsAreReproducibleByName) {
   EXPECT_EQ(physical.string("electrical.model"), "hertz_constriction");
   EXPECT_EQ(physical.string("materials.ball"), "steel_52100");
   EXPECT_EQ(physical.string("materials.rings"), "steel_52100");
+  EXPECT_EQ(physical.string("contact.normal_damping"), "ball_approach");
   const Scene paper = Scene::embedded_default({"scene.models=paper"});
   EXPECT_EQ(paper.string("contact.ball_race_stiffness"), "paper");
   EXPECT_EQ(paper.string("electrical.model"), "paper");
   EXPECT_EQ(paper.string("materials.ball"), "steel");
   EXPECT_EQ(paper.string("materials.rings"), "steel");
+  EXPECT_EQ(paper.string("contact.normal_damping"), "micro_contact");
   EXPECT_EQ(paper.string("materials.cage"), physical.string("materials.cage"));
   const Scene mixed = Scene::embedded_default({"scene.models=paper", "electrical.model=holm"});
   EXPECT_EQ(mixed.string("electrical.model"), "holm");
