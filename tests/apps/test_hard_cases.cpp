@@ -125,10 +125,29 @@ TEST(HardCases, StepAtNineTenthsOfTheLimitRunsAndAboveIsRefused) {
     return os.str();
   };
   const std::string at = dt(0.9 * limit);
-  const RunOutcome o = run(small({at, "electrical.sample_rate=20000"}), "dt09");
-  ASSERT_EQ(o.status, "complete") << o.error;
-  expect_finite(o.summary);
-  EXPECT_NEAR(vertical_sum(o.summary["load_distribution"]), 6000.0, 0.1 * 6000.0);
+  const KeptRun k = run_kept(small({at, "electrical.sample_rate=20000"}), "dt09");
+  ASSERT_EQ(k.outcome.status, "complete") << k.outcome.error;
+  expect_finite(k.outcome.summary);
+  // The balls carry the load on average over the frames after the ramps (0.6 ms): at one
+  // instant the shaft's inertia takes part of it (on these coarse races the last frame's
+  // Σ Q cos ψ scatters by ±12 % with the ball_approach damper, ±7 % with the paper's).
+  {
+    auto file = bearingsim::output::H5File::open_read_only(k.out / "results.h5");
+    const auto load = file.read_double_series("/observables/ball_load");
+    const auto psi = file.read_double_series("/observables/ball_psi");
+    const std::size_t balls = load.value.values.size() / load.frames();
+    double sum = 0.0;
+    int frames = 0;
+    for (std::size_t f = 0; f < load.frames(); ++f) {
+      if (load.time[f] < 0.0006) continue;
+      for (std::size_t b = 0; b < balls; ++b)
+        sum += load.value.values[f * balls + b] * std::cos(psi.value.values[f * balls + b]);
+      ++frames;
+    }
+    ASSERT_GT(frames, 5);
+    EXPECT_NEAR(sum / frames, 6000.0, 0.1 * 6000.0);
+  }
+  fs::remove_all(k.out);
   EXPECT_THROW(run(small({dt(1.01 * limit), "electrical.sample_rate=20000"}), "dt101"), SceneError);
 }
 
@@ -305,10 +324,13 @@ TEST(Effects, WithoutTheCageTheBallsStillCarryTheLoad) {
 // explicit limit, which does not bind an adaptive integrator): chattering balls at
 // near-zero load (contacts closing and opening all the time), and ten times the load.
 TEST(HardCases, CvodeThroughChatterAndTenTimesTheLoad) {
+  // The paper's damper: with ball_approach CVODE does not get past 0.42 ms at 60 kN (the
+  // speed ramp; docs/model.md §5.3), where it took 2 s for the whole 1.5 ms.
   for (const char* load : {"load.Fr=-1", "load.Fr=-60000"}) {
-    const RunOutcome o = run(
-        small({load, "time.integrator=\"cvode\"", "time.dt=1e-6", "electrical.sample_rate=20000"}),
-        "cvode");
+    const RunOutcome o =
+        run(small({load, "time.integrator=\"cvode\"", "time.dt=1e-6",
+                   "electrical.sample_rate=20000", "contact.normal_damping=\"micro_contact\""}),
+            "cvode");
     ASSERT_EQ(o.status, "complete") << load << ": " << o.error;
     expect_finite(o.summary);
     EXPECT_GT(o.summary["time"]["contact_events"].get<double>(), 0.0) << load;

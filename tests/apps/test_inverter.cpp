@@ -34,6 +34,35 @@ const std::string kTwentySteps =
     "run --quiet " + kInverter +
     " --set rings.particles=3000 --set time.dt=2e-8 --set time.duration=4e-7 ";
 
+// Of a run's discharges: how many broke a film (ball, race) again within `recovery` of the
+// end of its last one in the same drive window, and how many films broke down at all.
+struct FilmRepeats {
+  int within = 0;
+  std::size_t films = 0;
+};
+FilmRepeats film_repeats(const fs::path& run, double recovery) {
+  const auto f = bearingsim::output::H5File::open_read_only(run / "results.h5");
+  const std::string g = "/observables/discharges/";
+  const auto run_time = f.read_double_dataset(g + "run_time").values;
+  const auto duration = f.read_double_dataset(g + "duration").values;
+  const auto ball = f.read_int64_dataset(g + "ball").values;
+  const auto race = f.read_int64_dataset(g + "race").values;
+  const auto windows = f.read_double_dataset("/observables/drive/window_time").values;
+  std::map<std::pair<std::int64_t, std::int64_t>, std::pair<std::size_t, double>> last;
+  FilmRepeats out;
+  for (std::size_t k = 0; k < run_time.size(); ++k) {
+    const std::size_t window = std::size_t(
+        std::upper_bound(windows.begin(), windows.end(), run_time[k]) - windows.begin());
+    const auto film = std::pair{ball[k], race[k]};
+    if (const auto e = last.find(film);
+        e != last.end() && e->second.first == window && run_time[k] < e->second.second + recovery)
+      ++out.within;
+    last[film] = {window, run_time[k] + duration[k]};
+  }
+  out.films = last.size();
+  return out;
+}
+
 void expect_refused(const std::string& set, const std::vector<std::string>& words) {
   SCOPED_TRACE(set);
   const fs::path out = fresh_dir("inverter_refused");
@@ -332,9 +361,21 @@ TEST(InverterScene, WindowsGoOnFromTheLastOnesChargeAndFilmsRecover) {
   const json q = json::parse(qin)["discharges"], s = json::parse(sin)["discharges"];
   EXPECT_EQ(s["errors"], 0);
   EXPECT_GT(q["count"].get<int>(), 0);
-  EXPECT_LT(s["count"].get<int>(), q["count"].get<int>());
-  std::printf("recovery 0: %d discharges; 50 us: %d\n", q["count"].get<int>(),
-              s["count"].get<int>());
+  // Without recovery a film breaks down again within 50 µs; with it none does, so the
+  // bearing's voltage either discharges less or breaks another film (which films are ready
+  // depends on the balls' dynamics: with the ball_approach damper 52 discharges of 2 films
+  // become 52 of 8, with the paper's 48 of 6).
+  const FilmRepeats quick_repeats = film_repeats(quick, 5e-5),
+                    slow_repeats = film_repeats(slow, 5e-5);
+  EXPECT_GT(quick_repeats.within, 0);
+  EXPECT_EQ(slow_repeats.within, 0);
+  EXPECT_TRUE(s["count"].get<int>() < q["count"].get<int>() ||
+              slow_repeats.films > quick_repeats.films);
+  std::printf(
+      "recovery 0: %d discharges of %zu films (%d within 50 us of the film's last); "
+      "50 us: %d of %zu\n",
+      q["count"].get<int>(), quick_repeats.films, quick_repeats.within, s["count"].get<int>(),
+      slow_repeats.films);
   // Going on with a recovery time: a film held at a window's end is held on in the next
   // (DriveState::held_for), so no film breaks down before its recovery ends, across windows
   // as within them.

@@ -38,8 +38,11 @@ const std::string kShort =
     "--quiet --set rings.particles=3000 --set time.duration=0.0006 --set time.dt=2e-8 "
     "--set shaft.ramp_start=0.0001 --set shaft.ramp=0.0002 --set effects.micro_contacts=false "
     "--set contact.ball_race_stiffness=paper";  // the reference's (written before hertz3d)
-// The steel of the dry reference, written before AISI 52100 became the default.
-const std::string kPaperSteel = " --set materials.ball=steel --set materials.rings=steel";
+// The steel and the ball–race damper of the dry reference, written before AISI 52100 and
+// ball_approach became the defaults.
+const std::string kPaperSteel =
+    " --set materials.ball=steel --set materials.rings=steel "
+    "--set contact.normal_damping=micro_contact";
 const std::string kLubricated =
     std::string(BEARINGSIM_TEST_DATA_DIR) + "/scenes/6208_lubricated.toml";
 
