@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "output/run_folder.hpp"
-#include "run/compare.hpp"
-#include "run/measurement.hpp"
+#include "commands/compare.hpp"
+#include "commands/measurement.hpp"
 #include "run/run_command.hpp"
-#include "run/sweep.hpp"
+#include "commands/sweep.hpp"
 #include "scene/scene.hpp"
 #include "version.hpp"
 

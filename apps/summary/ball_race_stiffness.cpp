@@ -1,4 +1,4 @@
-#include "run/physical_summary.hpp"
+#include "summary/physical_summary.hpp"
 #include "run/setup.hpp"
 #include "summary/sections.hpp"
 

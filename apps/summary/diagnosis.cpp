@@ -3,7 +3,7 @@
 #include <limits>
 
 #include "mechanics/theory.hpp"
-#include "run/diagnosis_summary.hpp"
+#include "summary/diagnosis_summary.hpp"
 #include "run/run.hpp"
 #include "run/setup.hpp"
 #include "summary/sections.hpp"

@@ -4,7 +4,7 @@
 
 #include "mechanics/contact/ball_race_law.hpp"
 #include "mechanics/theory.hpp"
-#include "run/ball_table.hpp"
+#include "summary/ball_table.hpp"
 #include "run/setup.hpp"
 #include "summary/sections.hpp"
 

@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "run/physical_summary.hpp"
-#include "run/running_stats.hpp"
+#include "summary/physical_summary.hpp"
+#include "summary/running_stats.hpp"
 #include "summary/discharge_record.hpp"
 #include "summary/summariser.hpp"
 
@@ -36,7 +36,7 @@ class LoadSummariser final : public Summariser {
 
 // "kinematics": the cage speed once the start-up has passed, the kinematic frequencies and
 // the frequencies measured from the cage speed and the balls' spin relative to the cage
-// (run/physical_summary.hpp).
+// (summary/physical_summary.hpp).
 class KinematicsSummariser final : public Summariser {
  public:
   void on_frame(const FrameView& frame) override;
@@ -49,7 +49,7 @@ class KinematicsSummariser final : public Summariser {
 
 // "ball_race_stiffness" (contact.ball_race_stiffness: the scales and, with hertz3d, the
 // calibration and its wall time) and "theory.point_contact" (the N = 3/2 point-contact
-// theory with the scene's clearance) at the end of the run (run/physical_summary.hpp).
+// theory with the scene's clearance) at the end of the run (summary/physical_summary.hpp).
 // Writes after LoadSummariser, whose "theory" it extends.
 class BallRaceStiffnessSummariser final : public Summariser {
  public:
@@ -105,7 +105,7 @@ class SpectrumSummariser final : public Summariser {
 
 // The diagnosis of the statistics window's signal (docs/model.md §11): of |Z| when
 // lubricated, else of R (of the conductance with open samples): "diagnosis" and its spectra
-// in results.h5 (run/diagnosis_summary.hpp).
+// in results.h5 (summary/diagnosis_summary.hpp).
 class DiagnosisSummariser final : public Summariser {
  public:
   void on_sample(long long step, double t, const coupling::ElectricalSample& sample) override;

@@ -14,7 +14,7 @@
 #include <numbers>
 
 #include "run/run.hpp"
-#include "run/static.hpp"
+#include "commands/static.hpp"
 #include "scene/scene.hpp"
 
 namespace fs = std::filesystem;

@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "run/run.hpp"
-#include "run/static.hpp"
+#include "commands/static.hpp"
 #include "scene/scene.hpp"
 #include "summary_checks.hpp"
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <numbers>
 
-#include "run/static.hpp"
+#include "commands/static.hpp"
 #include "scene/scene.hpp"
 
 namespace fs = std::filesystem;

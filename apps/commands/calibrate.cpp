@@ -1,4 +1,4 @@
-#include "run/calibrate.hpp"
+#include "commands/calibrate.hpp"
 
 #include <chrono>
 #include <cstdio>

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "run/sweep.hpp"
+#include "commands/sweep.hpp"
 
 namespace bearingsim::app {
 

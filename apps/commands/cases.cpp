@@ -1,4 +1,4 @@
-#include "run/cases.hpp"
+#include "commands/cases.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>

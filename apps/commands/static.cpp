@@ -1,4 +1,4 @@
-#include "run/static.hpp"
+#include "commands/static.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -7,9 +7,9 @@
 
 #include "mechanics/theory.hpp"
 #include "output/json_file.hpp"
-#include "run/ball_table.hpp"
+#include "summary/ball_table.hpp"
 #include "run/build.hpp"
-#include "run/physical_summary.hpp"
+#include "summary/physical_summary.hpp"
 #include "run/provenance.hpp"
 #include "run/setup.hpp"
 

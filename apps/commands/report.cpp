@@ -1,4 +1,4 @@
-#include "run/report.hpp"
+#include "commands/report.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "run/physical_summary.hpp"
+#include "summary/physical_summary.hpp"
 
 #include <cmath>
 #include <limits>
@@ -6,7 +6,7 @@
 
 #include "mechanics/contact/hertz_calibration.hpp"
 #include "mechanics/theory.hpp"
-#include "run/ball_table.hpp"
+#include "summary/ball_table.hpp"
 
 namespace bearingsim::app {
 

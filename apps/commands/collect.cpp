@@ -1,11 +1,11 @@
-#include "run/collect.hpp"
+#include "commands/collect.hpp"
 
 #include <cstdio>
 #include <fstream>
 
-#include "run/cases.hpp"
-#include "run/study.hpp"
-#include "run/sweep.hpp"
+#include "commands/cases.hpp"
+#include "commands/study.hpp"
+#include "commands/sweep.hpp"
 
 namespace bearingsim::app {
 

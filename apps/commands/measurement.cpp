@@ -1,4 +1,4 @@
-#include "run/measurement.hpp"
+#include "commands/measurement.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -12,7 +12,7 @@
 #include "coupling/bearing_circuit.hpp"
 #include "output/h5file.hpp"
 #include "output/json_file.hpp"
-#include "run/compare.hpp"
+#include "commands/compare.hpp"
 #include "scene/scene.hpp"
 
 namespace bearingsim::app {

@@ -1,4 +1,4 @@
-#include "run/study.hpp"
+#include "commands/study.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "output/json_file.hpp"
-#include "run/cases.hpp"
+#include "commands/cases.hpp"
 #include "run/setup.hpp"
-#include "run/static.hpp"
+#include "commands/static.hpp"
 
 namespace bearingsim::app {
 namespace {

@@ -1,11 +1,11 @@
-#include "run/sweep.hpp"
+#include "commands/sweep.hpp"
 
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "output/json_file.hpp"
-#include "run/cases.hpp"
+#include "commands/cases.hpp"
 #include "run/setup.hpp"
 
 namespace bearingsim::app {

@@ -1,4 +1,4 @@
-#include "run/diagnosis_summary.hpp"
+#include "summary/diagnosis_summary.hpp"
 
 namespace bearingsim::app {
 namespace {

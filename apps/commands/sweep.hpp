@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "run/cases.hpp"
+#include "commands/cases.hpp"
 #include "run/run.hpp"
 #include "scene/scene.hpp"
 
