@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "output/run_folder.hpp"
 #include "commands/compare.hpp"
 #include "commands/measurement.hpp"
-#include "run/run_command.hpp"
 #include "commands/sweep.hpp"
+#include "output/run_folder.hpp"
+#include "run/run_command.hpp"
 #include "scene/scene.hpp"
 #include "version.hpp"
 

@@ -9,10 +9,10 @@
 #include <numbers>
 #include <optional>
 
+#include "commands/compare.hpp"
 #include "coupling/bearing_circuit.hpp"
 #include "output/h5file.hpp"
 #include "output/json_file.hpp"
-#include "commands/compare.hpp"
 #include "scene/scene.hpp"
 
 namespace bearingsim::app {

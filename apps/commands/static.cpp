@@ -7,11 +7,11 @@
 
 #include "mechanics/theory.hpp"
 #include "output/json_file.hpp"
-#include "summary/ball_table.hpp"
 #include "run/build.hpp"
-#include "summary/physical_summary.hpp"
 #include "run/provenance.hpp"
 #include "run/setup.hpp"
+#include "summary/ball_table.hpp"
+#include "summary/physical_summary.hpp"
 
 namespace bearingsim::app {
 

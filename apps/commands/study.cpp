@@ -6,10 +6,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "output/json_file.hpp"
 #include "commands/cases.hpp"
-#include "run/setup.hpp"
 #include "commands/static.hpp"
+#include "output/json_file.hpp"
+#include "run/setup.hpp"
 
 namespace bearingsim::app {
 namespace {

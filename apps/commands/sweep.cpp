@@ -4,8 +4,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "output/json_file.hpp"
 #include "commands/cases.hpp"
+#include "output/json_file.hpp"
 #include "run/setup.hpp"
 
 namespace bearingsim::app {

@@ -1,5 +1,5 @@
-#include "summary/physical_summary.hpp"
 #include "run/setup.hpp"
+#include "summary/physical_summary.hpp"
 #include "summary/sections.hpp"
 
 namespace bearingsim::app {

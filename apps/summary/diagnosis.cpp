@@ -3,9 +3,9 @@
 #include <limits>
 
 #include "mechanics/theory.hpp"
-#include "summary/diagnosis_summary.hpp"
 #include "run/run.hpp"
 #include "run/setup.hpp"
+#include "summary/diagnosis_summary.hpp"
 #include "summary/sections.hpp"
 
 namespace bearingsim::app {

@@ -4,8 +4,8 @@
 
 #include "mechanics/contact/ball_race_law.hpp"
 #include "mechanics/theory.hpp"
-#include "summary/ball_table.hpp"
 #include "run/setup.hpp"
+#include "summary/ball_table.hpp"
 #include "summary/sections.hpp"
 
 namespace bearingsim::app {

@@ -3,9 +3,9 @@
 
 #include <vector>
 
+#include "summary/discharge_record.hpp"
 #include "summary/physical_summary.hpp"
 #include "summary/running_stats.hpp"
-#include "summary/discharge_record.hpp"
 #include "summary/summariser.hpp"
 
 namespace bearingsim::app {

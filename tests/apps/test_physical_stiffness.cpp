@@ -13,8 +13,8 @@
 #include <filesystem>
 #include <numbers>
 
-#include "run/run.hpp"
 #include "commands/static.hpp"
+#include "run/run.hpp"
 #include "scene/scene.hpp"
 
 namespace fs = std::filesystem;

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <numbers>
 
-#include "run/run.hpp"
 #include "commands/static.hpp"
+#include "run/run.hpp"
 #include "scene/scene.hpp"
 #include "summary_checks.hpp"
 
