@@ -50,35 +50,65 @@ json run(const std::string& name, const std::string& args) {
   return s;
 }
 
-// The healthy 6208 of the defect scenes (6 kN, 500 rad/s, their packing), 0.1 s: made once
-// for the test processes (ctest runs each test in its own, some at once), under a lock, for
-// this build of the CLI (the folder is named by its modification time).
+// A run made once for the test processes (ctest runs each test in its own, some at once),
+// under a lock, for this build of the CLI (the folder is named by its modification time).
+fs::path shared_run(const std::string& name, const std::string& args) {
+  const auto built = fs::last_write_time(BEARINGSIM_CLI).time_since_epoch().count();
+  const fs::path out =
+      fs::temp_directory_path() / ("bearingsim_diagnosis_" + name + "_" + std::to_string(built));
+  const fs::path lock = fs::temp_directory_path() / ("bearingsim_diagnosis_" + name + ".lock");
+  const int fd = ::open(lock.c_str(), O_CREAT | O_RDWR, 0644);
+  ::flock(fd, LOCK_EX);
+  bool complete = false;
+  if (fs::exists(out / "summary.json")) {
+    std::ifstream in(out / "summary.json");
+    complete = json::parse(in, nullptr, false).value("status", "") == "complete";
+  }
+  if (!complete) {
+    const auto r = cli("run " + args + " --quiet --overwrite --out " + out.string());
+    EXPECT_EQ(r.code, 0) << r.err;
+  }
+  ::flock(fd, LOCK_UN);
+  ::close(fd);
+  return out;
+}
+
+// The healthy 6208 of the defect scenes (6 kN, 500 rad/s, their packing), 0.1 s.
 const fs::path& shared_healthy_run() {
-  static const fs::path dir = [] {
-    const auto built = fs::last_write_time(BEARINGSIM_CLI).time_since_epoch().count();
-    const fs::path out =
-        fs::temp_directory_path() / ("bearingsim_diagnosis_healthy_6208_" + std::to_string(built));
-    const fs::path lock = fs::temp_directory_path() / "bearingsim_diagnosis_healthy_6208.lock";
-    const int fd = ::open(lock.c_str(), O_CREAT | O_RDWR, 0644);
-    ::flock(fd, LOCK_EX);
-    bool complete = false;
-    if (fs::exists(out / "summary.json")) {
-      std::ifstream in(out / "summary.json");
-      complete = json::parse(in, nullptr, false).value("status", "") == "complete";
-    }
-    if (!complete) {
-      const auto r = cli("run " + kScenes + "6208_rigid_dynamic.toml" + kLongRun + kShort +
-                         " --quiet --overwrite --out " + out.string());
-      EXPECT_EQ(r.code, 0) << r.err;
-    }
-    ::flock(fd, LOCK_UN);
-    ::close(fd);
-    return out;
-  }();
+  static const fs::path dir =
+      shared_run("healthy_6208", kScenes + "6208_rigid_dynamic.toml" + kLongRun + kShort);
   return dir;
 }
 
 const std::string kAgainstHealthy = " --baseline ";
+
+// The outer-race spall's 0.1 s run against the shared healthy run.
+const fs::path& shared_outer_run() {
+  static const fs::path dir =
+      shared_run("outer_6208", kScenes + "6208_defect_outer.toml" + kShort + kAgainstHealthy +
+                                   shared_healthy_run().string());
+  return dir;
+}
+
+// The inner-race spall's 0.1 s run against the shared healthy run.
+const fs::path& shared_inner_run() {
+  static const fs::path dir =
+      shared_run("inner_6208", kScenes + "6208_defect_inner.toml" + kShort + kAgainstHealthy +
+                                   shared_healthy_run().string());
+  return dir;
+}
+
+// `bearingsim diagnose RUN ARGS`, written to a scratch file: its JSON (null if it failed).
+json diagnose(const fs::path& run, const std::string& args) {
+  const fs::path out = fresh_dir("diagnose") += ".json";
+  const auto r = cli("diagnose " + run.string() + args + " --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  if (r.code != 0) return nullptr;
+  std::ifstream in(out);
+  const json j = json::parse(in);
+  fs::remove(out);
+  return j;
+}
 
 std::vector<std::string> detected(const json& s) {
   return s["diagnosis"]["detected"].get<std::vector<std::string>>();
@@ -163,8 +193,7 @@ TEST(DiagnosisRuns, BpfoLineOfRStandsFiveTimesAboveTheMedianOfItsSpectrum) {
 }
 
 TEST(DiagnosisRuns, OuterRaceSpallIsBpfoWithinTwoPercent) {
-  const json s = run("outer", kScenes + "6208_defect_outer.toml" + kShort + kAgainstHealthy +
-                                  shared_healthy_run().string());
+  const json s = summary_of(shared_outer_run());
   EXPECT_EQ(detected(s), std::vector<std::string>{"BPFO"});
   EXPECT_EQ(faults(s), std::vector<std::string>{"outer_race"});
   const json& bpfo = s["diagnosis"]["lines"]["BPFO"];
@@ -188,14 +217,53 @@ TEST(DiagnosisRuns, InnerRaceSpallIsBpfiNotBpfo) {
   // The spall turns with the shaft: the 2D ball bridges the 1 mm pit in the load zone's
   // middle, but a ball near the load zone's edges loses its contact on it, at BPFI. In
   // 0.1 s eight such losses, all in phase (docs/studies.md).
-  const json s = run("inner", kScenes + "6208_defect_inner.toml" + kShort + kAgainstHealthy +
-                                  shared_healthy_run().string());
+  const json s = summary_of(shared_inner_run());
   EXPECT_EQ(detected(s), std::vector<std::string>{"BPFI"});
   EXPECT_EQ(faults(s), std::vector<std::string>{"inner_race"});
   const json& bpfi = s["diagnosis"]["lines"]["BPFI"];
   EXPECT_NEAR(timed_hz(bpfi), bpfi["expected_hz"].get<double>(),
               0.02 * bpfi["expected_hz"].get<double>());
   EXPECT_NEAR(bpfi["sidebands"]["spacing_hz"].get<double>(), 500.0 / (2 * M_PI), 1e-9);
+}
+
+// The BPFI ± shaft sidebands of the 2D model, in closed form (docs/studies.md). Rigid rings
+// without clearance: a ball at ψ from the load direction is pressed δ(ψ) = δ_r·cos ψ (δ_r
+// the shaft's deflection). Over the pit (width w) it sinks w²/(8·r_eff), r_eff = r_b·R_i/
+// (r_b + R_i): where δ(ψ) exceeds that sag both pit edges carry it and its path stays
+// closed; where it is less, and the ball is in the load zone (|ψ| < 90°), it loses its
+// contact — the impact. So the spall strikes only on the arcs θ1 < |θ| < 90° of its shaft
+// phase, cos θ1 = sag/δ_r, and the ± f_shaft lines stand at c_1/c_0 = (1 − sin θ1)/(π/2 − θ1)
+// of BPFI's (Diagnosis.ShaftSidebandsStandAsTheLoadZoneGatePutsThem). Over the envelope's
+// noise, a line L·A above a floor N reads 10·log10(A²·(10^(snr/10) − 1) + 1) dB when
+// BPFI reads snr dB.
+TEST(DiagnosisRuns, InnerRaceShaftSidebandsStandWhereTheLoadZonesEdgesPutThem) {
+  const json s = summary_of(shared_inner_run());
+  const double deflection = s["load_distribution"]["shaft_deflection_m"].get<double>();
+  // The 6208 (data/bearings/6208.toml): ball radius 6.3 mm, inner race radius 24 mm; the
+  // shipped inner spall is 1 mm wide.
+  const double r_ball = 6.3e-3, r_inner = 24e-3, width = 1e-3;
+  const double sag = width * width / (8 * r_ball * r_inner / (r_ball + r_inner));
+  ASSERT_LT(sag, deflection) << "the ball would lose its contact over the whole load zone";
+  const double from = std::acos(sag / deflection);
+  const double gate = (1 - std::sin(from)) / (M_PI / 2 - from);
+  const json& bpfi = s["diagnosis"]["lines"]["BPFI"];
+  const double carrier_db = bpfi["snr_db"].get<double>();
+  auto over_the_floor = [&](double ratio) {
+    return 10 * std::log10(ratio * ratio * (std::pow(10.0, carrier_db / 10) - 1) + 1);
+  };
+  const double expected = over_the_floor(gate);
+  const double lower = bpfi["sidebands"]["lower"]["snr_db"].get<double>();
+  const double upper = bpfi["sidebands"]["upper"]["snr_db"].get<double>();
+  std::printf(
+      "sag %.1f um, deflection %.1f um: arcs %.1f-90 deg, c1/c0 %.3f; BPFI %.1f dB, "
+      "sidebands expected %.1f dB, measured %.1f / %.1f dB (whole load zone: %.1f)\n",
+      sag * 1e6, deflection * 1e6, from * 180 / M_PI, gate, carrier_db, expected, lower, upper,
+      over_the_floor(2 / M_PI));
+  // 2 dB: one periodogram (0.1 s, 10 Hz bins), the strongest of the 2-3 bins within
+  // max(2 %, one bin) of each sideband over their median floor. A gate over the whole load
+  // zone (c_1/c_0 = 2/π) would put them 2.8 dB higher.
+  EXPECT_NEAR(0.5 * (lower + upper), expected, 2.0);
+  EXPECT_GT(over_the_floor(2 / M_PI) - expected, 2.0);
 }
 
 TEST(DiagnosisRuns, BallSpallIsTheBallAtTwiceItsSpinFrequency) {
@@ -246,4 +314,43 @@ TEST(DiagnosisRuns, ASmallerBearingFasterWithoutTuning) {
   EXPECT_EQ(faults(s), std::vector<std::string>{"outer_race"});
   EXPECT_NEAR(timed_hz(bpfo), bpfo["expected_hz"].get<double>(),
               0.02 * bpfo["expected_hz"].get<double>());
+}
+
+// `bearingsim diagnose` reads the run back from its results.h5: against the same baseline it
+// is the diagnosis the run made from its samples in memory, number for number.
+TEST(DiagnosisRuns, DiagnosedAfterTheRunAgainstItsBaselineItIsTheRunsOwnDiagnosis) {
+  const json s = summary_of(shared_outer_run());
+  const json d = diagnose(shared_outer_run(), " --baseline " + shared_healthy_run().string());
+  ASSERT_FALSE(d.is_null());
+  EXPECT_EQ(d["baseline"], shared_healthy_run().string());
+  EXPECT_EQ(d["diagnosis"], s["diagnosis"]) << "diagnose:\n"
+                                            << d["diagnosis"].dump(1) << "\nrun:\n"
+                                            << s["diagnosis"].dump(1);
+  EXPECT_EQ(d["diagnosis"]["detected"], json::array({"BPFO"}));
+}
+
+// Without --baseline: the run's own rule (this run had none: the plain rule, which calls the
+// healthy bearing's varying-compliance line at BPFO), again the run's own diagnosis.
+TEST(DiagnosisRuns, DiagnosedAfterTheRunWithoutABaselineItIsThePlainRule) {
+  const json s = summary_of(shared_healthy_run());
+  const json d = diagnose(shared_healthy_run(), "");
+  ASSERT_FALSE(d.is_null());
+  EXPECT_FALSE(d.contains("baseline"));
+  EXPECT_FALSE(d["diagnosis"].contains("baseline"));
+  EXPECT_EQ(d["diagnosis"], s["diagnosis"]);
+}
+
+// The healthy record against a record of the same machine with the spall: nothing strikes
+// beyond what the faulty record showed, so nothing is detected (the rule is one-sided);
+// and a diagnosis.* key changes only the rule (a shorter averaging window, in samples).
+TEST(DiagnosisRuns, DiagnosedAgainstAFaultyRecordTheHealthyOneShowsNothing) {
+  const json d = diagnose(shared_healthy_run(), " --baseline " + shared_outer_run().string() +
+                                                    " --set diagnosis.impact_window=4e-5");
+  ASSERT_FALSE(d.is_null());
+  EXPECT_TRUE(d["diagnosis"]["detected"].empty()) << d["diagnosis"]["detected"];
+  EXPECT_DOUBLE_EQ(d["diagnosis"]["rule"]["impact_window_s"].get<double>(), 4e-5);
+  const double rate =
+      summary_of(shared_healthy_run())["electrical"]["sample_rate_hz"].get<double>();
+  EXPECT_EQ(d["diagnosis"]["baseline"]["impact_window_samples"].get<int>(),
+            int(std::lround(4e-5 * rate)));
 }
