@@ -196,7 +196,10 @@ TEST(InverterScene, MixedFilmsShortTheBearingAtLightLoadAndLowSpeed) {
 //   (thicker films: h_min ∝ u^0.68), and with load, 600 < 1200 < 1800 N at 7000 rpm.
 // - But not through the film's load term (h_min ∝ W^−0.073 thins it under load): through
 //   the entrainment speed, which the skidding balls lose at light load, and through which
-//   balls are loaded (light load: thin films of barely loaded balls set the minimum).
+//   balls are loaded (light load: thin films of barely loaded balls set the minimum). The
+//   skid is the balls' spin-up after the start from rest (docs/model.md §8.2; the windows
+//   end at 2.5 ms, the cage reaches its kinematic speed after ~8 ms at 600 N and ~3 ms at
+//   1800 N; BallKinematics.* in test_kinematics.cpp): not a steady-state trend.
 // - Disagrees at 2000 rpm: the mixed films' asperity contacts short the bearing, nothing
 //   breaks down (its voltage stays below the critical one), where the measurement found
 //   first breakdowns.
