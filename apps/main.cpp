@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <vector>
 
 #include "commands/calibrate.hpp"
@@ -314,15 +316,22 @@ int cases_command(const CliOptions& o, bool is_study) {
 int netlist_command(CliOptions o) {
   if (!(o.netlist_at >= 0.0)) return fail(app::exit_bad_input, "--at must be >= 0");
   bearingsim::output::check_output_file(o.netlist_out, "--out");
-  o.overrides.push_back("time.duration=" + std::to_string(std::max(o.netlist_at, 1e-12)));
+  {
+    std::ostringstream duration;  // every digit: std::to_string would write 1e-7 as 0.000000
+    duration << std::setprecision(17) << std::max(o.netlist_at, 1e-12);
+    o.overrides.push_back("time.duration=" + duration.str());
+  }
   const app::Scene scene = app::Scene::load(o.scene_path, o.overrides);
-  // The run's own output is a by-product here: it goes to a scratch folder.
+  // The run's own output is a by-product here: it goes to a scratch folder, and so does the
+  // netlist until the run has completed; --out is written only then, whole (a failed run
+  // leaves an earlier file there as it was). A failed run's folder is kept for its run.log.
   const auto scratch =
       std::filesystem::temp_directory_path() / ("bearingsim_netlist_" + std::to_string(getpid()));
+  const auto scratch_netlist = scratch / "bearing.cir";
   app::RunOptions options;
   options.out_dir = scratch;
   options.quiet = o.quiet;
-  options.final_netlist = o.netlist_out;
+  options.final_netlist = scratch_netlist;
   if (!scene.boolean("effects.electrical"))
     return fail(app::exit_bad_input, "netlist: the scene has effects.electrical = false");
   app::RunOutcome outcome;
@@ -332,18 +341,35 @@ int netlist_command(CliOptions o) {
     std::filesystem::remove_all(scratch);
     throw;
   }
-  std::filesystem::remove_all(scratch);
-  if (outcome.status != "complete") {
-    std::filesystem::remove(o.netlist_out);  // never a netlist of another time
+  if (outcome.status != "complete")
     return fail(outcome.exit_code, "netlist: no netlist for --at " + std::to_string(o.netlist_at) +
-                                       " s: " + outcome.error);
-  }
+                                       " s: " + outcome.error +
+                                       " (the run's folder: " + scratch.string() + ")");
+  // Only a failed run's folder is kept (above); this one goes on every way out from here.
+  struct RemovedAtExit {
+    std::filesystem::path dir;
+    ~RemovedAtExit() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  } remove_scratch{scratch};
+  const bool have_netlist = std::filesystem::exists(scratch_netlist);
   if (outcome.settled)
     return fail(app::exit_bad_input, "netlist: --at " + std::to_string(o.netlist_at) +
                                          " s lies past where the run "
                                          "settled (time.stop_when_settled, t = " +
                                          std::to_string(outcome.end_time) +
                                          " s): no netlist written");
+  if (!have_netlist)
+    return fail(app::exit_bad_input, "netlist: --at " + std::to_string(o.netlist_at) +
+                                         " s comes before the run's first electrical sample: "
+                                         "no netlist written");
+  // Beside --out first, then renamed over it: never a half-written netlist.
+  const std::filesystem::path out(o.netlist_out);
+  const auto partial = out.parent_path() / ("." + out.filename().string() + ".partial");
+  std::filesystem::copy_file(scratch_netlist, partial,
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::rename(partial, out);
   if (!o.quiet) std::fprintf(stderr, "bearingsim: netlist written to %s\n", o.netlist_out.c_str());
   return 0;
 }

@@ -219,9 +219,26 @@ TEST(Cli, NetlistPastWhereTheRunStoppedIsRefused) {
   EXPECT_FALSE(fs::exists(out / "bearing.cir"));
 }
 
+// --at below a microsecond is the run's duration to every digit (std::to_string wrote
+// 1e-7 as "0.000000", a zero duration refused as bad input).
+TEST(Cli, NetlistAtASubMicrosecondTime) {
+  const fs::path out = fresh_dir("netlist_submicro");
+  fs::create_directories(out);
+  const CliResult r = cli("netlist --at 1e-7 --out " + (out / "bearing.cir").string() +
+                          " --quiet --set rings.particles=3000"
+                          " --set time.initial_state=equilibrium");
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::ifstream netlist(out / "bearing.cir");
+  std::string title;
+  std::getline(netlist, title);
+  EXPECT_NE(title.find("at t = 1e-07 s"), std::string::npos) << title;
+  fs::remove_all(out);
+}
+
 // A run that fails before --at (the watchdog's path: any status but complete; here CVODE
-// refusing tolerances below what doubles resolve) writes no netlist, removes one that was
-// there, and ends with the run's exit code and one line.
+// refusing tolerances below what doubles resolve) writes no netlist, leaves an earlier file
+// at --out as it was, and ends with the run's exit code and one line that names the run's
+// kept folder (its run.log holds the solver's full text).
 TEST(Cli, NetlistOfARunThatFailsBeforeAtIsRefused) {
   const fs::path out = fresh_dir("netlist_failed");
   fs::create_directories(out);
@@ -233,7 +250,17 @@ TEST(Cli, NetlistOfARunThatFailsBeforeAtIsRefused) {
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("netlist: no netlist for --at"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out / "bearing.cir"));
+  std::ifstream earlier(out / "bearing.cir");
+  std::string line;
+  std::getline(earlier, line);
+  EXPECT_EQ(line, "an older netlist");
+  const std::string marker = "(the run's folder: ";
+  const std::size_t at = r.err.rfind(marker);
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const fs::path kept = r.err.substr(at + marker.size(), r.err.rfind(')') - at - marker.size());
+  EXPECT_TRUE(fs::exists(kept / "run.log")) << kept;
+  EXPECT_TRUE(fs::exists(kept / "summary.json")) << kept;
+  fs::remove_all(kept);
   fs::remove_all(out);
 }
 
