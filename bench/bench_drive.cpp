@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "coupling/bearing_circuit.hpp"
+#include "rolling_6208.hpp"
 
 using namespace bearingsim;
 
@@ -30,24 +31,9 @@ int main(int argc, char** argv) {
       contacts.push_back({b, mechanics::inner_race, 100 * b + k, loads[b] * (0.1 + 0.1 * k)});
       contacts.push_back({b, mechanics::outer_race, 100 * b + k, loads[b] * (0.4 - 0.1 * k)});
     }
-  const double Ri = 0.024, Ro = 0.0366, rb = 0.0063, Rp = 0.5 * (Ri + Ro), w = 500.0;
-  const double wc = w * Ri / (2 * Rp);
-  std::vector<double> x(9), y(9), vx(9), vy(9), spin(9, -wc * Rp / rb);
-  for (int b = 0; b < 9; ++b) {
-    const double psi = -std::numbers::pi / 2 + 2 * std::numbers::pi * b / 9;
-    x[b] = Rp * std::cos(psi);
-    y[b] = Rp * std::sin(psi);
-    vx[b] = -wc * Rp * std::sin(psi);
-    vy[b] = wc * Rp * std::cos(psi);
-  }
-  const coupling::BearingKinematics kinematics{x, y, vx, vy, spin, 0.0, 0.0, w, Ri, Ro, rb};
-  coupling::FilmModel film;
-  film.settings.lubricant = {"iso_vg68", 0.0196, 2.2e-8, 2.2, 1e10};  // the scene's warm oil
-  film.settings.ball_roughness = 5e-8;
-  film.settings.inner_race_roughness = film.settings.outer_race_roughness = 1e-7;
-  const double modulus = coupling::reduced_modulus(steel, steel);
-  film.inner = coupling::race_contact_geometry(rb, Ri, +1, 0.52, modulus);
-  film.outer = coupling::race_contact_geometry(rb, Ro, -1, 0.52, modulus);
+  const bench::Rolling6208 rolling;
+  const coupling::BearingKinematics kinematics = rolling.kinematics();
+  coupling::FilmModel film = bench::Rolling6208::film(0.0196, steel);  // the scene's warm oil
   coupling::BearingCircuit circuit(
       9, coupling::make_conduction_law("paper", {5.8e7, 0.0063, std::numbers::pi}),
       electrics::make_backend(backend),
