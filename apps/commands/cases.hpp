@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bearingsim::app {
@@ -54,6 +55,28 @@ struct CaseRunOptions {
   // "not run"). The Python package stops when its progress callback raised.
   std::function<bool()> stop_requested;
 };
+
+// A sweep's or a study's options (SweepOptions, StudyOptions) as the cases run them: the
+// scene and overrides of every case, the folder, output and parallel settings, and where
+// the options have them, the program of the child processes, progress and stop.
+template <class SetOptions>
+CaseRunOptions case_run_options(const std::string& scene_path,
+                                const std::vector<std::string>& overrides,
+                                const SetOptions& options, std::string label) {
+  CaseRunOptions run;
+  run.scene_path = scene_path;
+  run.overrides = overrides;
+  run.out_dir = options.out_dir;
+  run.quiet = options.quiet;
+  run.overwrite = options.overwrite;
+  run.jobs = options.jobs;
+  run.shard = options.shard;
+  run.label = std::move(label);
+  if constexpr (requires { options.program; }) run.program = options.program;
+  if constexpr (requires { options.on_progress; }) run.on_progress = options.on_progress;
+  if constexpr (requires { options.stop_requested; }) run.stop_requested = options.stop_requested;
+  return run;
+}
 
 // The MPI job this process belongs to (world size 1 without one). MPI is initialised by
 // the first call when the process was started by mpirun/srun and the build has MPI.

@@ -224,15 +224,7 @@ int run_study(const std::string& scene_path, const std::vector<std::string>& ove
   if (reference_code != exit_ok && cluster_rank().size == 1) return reference_code;
 
   // --- the runs --------------------------------------------------------------------------
-  CaseRunOptions run;
-  run.scene_path = scene_path;
-  run.overrides = overrides;
-  run.out_dir = options.out_dir;
-  run.quiet = options.quiet;
-  run.overwrite = options.overwrite;
-  run.jobs = options.jobs;
-  run.shard = options.shard;
-  run.label = "study";
+  const CaseRunOptions run = case_run_options(scene_path, overrides, options, "study");
   const std::vector<CaseResult> results = run_cases(run, cases);
   if (reference_code != exit_ok) return reference_code;
   if (!writes_table(run)) return first_failure(results);

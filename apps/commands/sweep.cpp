@@ -184,18 +184,7 @@ int run_sweep(const std::string& scene_path, const std::vector<std::string>& ove
     }
   }
 
-  CaseRunOptions run;
-  run.scene_path = scene_path;
-  run.overrides = overrides;
-  run.out_dir = options.out_dir;
-  run.quiet = options.quiet;
-  run.overwrite = options.overwrite;
-  run.jobs = options.jobs;
-  run.shard = options.shard;
-  run.program = options.program;
-  run.on_progress = options.on_progress;
-  run.stop_requested = options.stop_requested;
-  run.label = "sweep";
+  const CaseRunOptions run = case_run_options(scene_path, overrides, options, "sweep");
   std::filesystem::create_directories(options.out_dir);
   if (cluster_rank().rank == 0)  // what `bearingsim collect` needs to make the table
     output::write_json_atomically(options.out_dir / "plan.json",
