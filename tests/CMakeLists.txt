@@ -67,9 +67,13 @@ set_tests_properties(report.builds_from_runs_sweeps_and_interrupted_runs PROPERT
                      ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:passive")
 
 # results.h5 against the H5MD 1.1 specification (docs/output.md, "H5MD"), read with h5py.
+# Its own short runs, and every folder output.results_xdmf_reads_back_against_results_h5 wrote
+# (a short run of every shipped scene) in build/xdmf-runs.
 add_test(NAME output.results_h5_is_h5md_1_1
          COMMAND ${BEARINGSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/output/test_h5md.py
-                 $<TARGET_FILE:bearingsim> ${PROJECT_SOURCE_DIR}/data/scenes)
+                 $<TARGET_FILE:bearingsim> ${PROJECT_SOURCE_DIR}/data/scenes
+                 ${CMAKE_BINARY_DIR}/xdmf-runs)
+set_tests_properties(output.results_h5_is_h5md_1_1 PROPERTIES FIXTURES_REQUIRED xdmf_runs)
 set_tests_properties(output.results_h5_is_h5md_1_1 PROPERTIES TIMEOUT 300
                      ENVIRONMENT "BEARINGSIM_CACHE=${CMAKE_BINARY_DIR}/packing-cache"
                      ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:passive")
@@ -79,13 +83,25 @@ set_tests_properties(output.results_h5_is_h5md_1_1 PROPERTIES TIMEOUT 300
 add_test(NAME output.folder_carries_provenance_and_reruns_from_its_scene
          COMMAND ${BEARINGSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/output/test_provenance.py
                  $<TARGET_FILE:bearingsim> ${PROJECT_SOURCE_DIR})
+# A short run of every shipped scene into build/xdmf-runs, its results.xdmf read back; then
+# every folder there opened by ParaView's own Xdmf3 readers (Debian's python3-paraview, from
+# `scripts/install-deps.sh --paraview`, as CI runs it; skipped when it is not installed).
 add_test(NAME output.results_xdmf_reads_back_against_results_h5
          COMMAND ${BEARINGSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/output/test_xdmf.py
-                 $<TARGET_FILE:bearingsim> ${PROJECT_SOURCE_DIR}/data/scenes)
+                 $<TARGET_FILE:bearingsim> ${PROJECT_SOURCE_DIR}/data/scenes
+                 ${CMAKE_BINARY_DIR}/xdmf-runs)
+add_test(NAME output.results_xdmf_opens_in_paraview
+         COMMAND ${BEARINGSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/output/test_paraview.py
+                 ${CMAKE_BINARY_DIR}/xdmf-runs)
 set_tests_properties(output.folder_carries_provenance_and_reruns_from_its_scene
-                     output.results_xdmf_reads_back_against_results_h5 PROPERTIES TIMEOUT 300
+                     output.results_xdmf_reads_back_against_results_h5
+                     output.results_xdmf_opens_in_paraview PROPERTIES TIMEOUT 300
                      ENVIRONMENT "BEARINGSIM_CACHE=${CMAKE_BINARY_DIR}/packing-cache"
                      ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:passive")
+set_tests_properties(output.results_xdmf_reads_back_against_results_h5 PROPERTIES
+                     FIXTURES_SETUP xdmf_runs)
+set_tests_properties(output.results_xdmf_opens_in_paraview PROPERTIES
+                     FIXTURES_REQUIRED xdmf_runs SKIP_RETURN_CODE 77)
 
 # The install: `cmake --install` into a scratch prefix, the installed CLI run from elsewhere,
 # and a consumer project configured with find_package(bearingsim CONFIG REQUIRED).

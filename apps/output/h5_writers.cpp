@@ -204,6 +204,8 @@ struct AppendableColumn::Impl final : detail::Writer {
   std::shared_ptr<FileState> file;
   std::string path;
   DType dtype = DType::float64;
+  Shape row_shape;           // {} = one value a row; {2} = two (a position)
+  std::size_t row_size = 1;  // values a row
   std::size_t chunk_rows = 4096;
   Handle ds;
   bool attached = false;
@@ -215,7 +217,10 @@ struct AppendableColumn::Impl final : detail::Writer {
     if (attached) file->remove(this);
   }
 
-  std::size_t buffered() const { return dtype == DType::float64 ? dvalues.size() : ivalues.size(); }
+  // Rows buffered (whole rows: append takes whole rows only).
+  std::size_t buffered() const {
+    return (dtype == DType::float64 ? dvalues.size() : ivalues.size()) / row_size;
+  }
 
   void require_attached() const {
     if (!attached) {
@@ -227,9 +232,9 @@ struct AppendableColumn::Impl final : detail::Writer {
   template <class T>
   void write_rows(std::vector<T>& buffer, std::size_t rows) {
     if (rows == 0) return;
-    append_rows(*file, ds, path, written, rows, {}, dtype, buffer.data());
+    append_rows(*file, ds, path, written, rows, row_shape, dtype, buffer.data());
     written += rows;
-    buffer.erase(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(rows));
+    buffer.erase(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(rows * row_size));
   }
 
   template <class T>
@@ -240,9 +245,13 @@ struct AppendableColumn::Impl final : detail::Writer {
       throw std::logic_error("column '" + path + "' holds " + dtype_name(dtype) + ", " +
                              dtype_name(rows_type) + " rows were appended");
     }
+    if (rows.size() % row_size != 0) {
+      throw std::logic_error("column '" + path + "' has rows of " + std::to_string(row_size) +
+                             " values, " + std::to_string(rows.size()) + " values were appended");
+    }
     buffer.insert(buffer.end(), rows.begin(), rows.end());
     // Write whole chunks only, up to the last chunk boundary; the rest waits for more rows.
-    const std::size_t boundary = (written + buffer.size()) / chunk_rows * chunk_rows;
+    const std::size_t boundary = (written + buffered()) / chunk_rows * chunk_rows;
     if (boundary > written) write_rows(buffer, boundary - written);
   }
 
@@ -250,9 +259,9 @@ struct AppendableColumn::Impl final : detail::Writer {
     if (buffered() == 0) return;
     require_attached();
     if (dtype == DType::float64) {
-      write_rows(dvalues, dvalues.size());
+      write_rows(dvalues, buffered());
     } else {
-      write_rows(ivalues, ivalues.size());
+      write_rows(ivalues, buffered());
     }
   }
 
@@ -419,7 +428,7 @@ TimeSeries H5File::create_time_series(std::string_view group, const Shape& frame
 }
 
 AppendableColumn H5File::create_column(std::string_view path, DType dtype,
-                                       const ColumnOptions& options) {
+                                       const ColumnOptions& options, const Shape& row_shape) {
   const std::shared_ptr<FileState> file = state_;
   const FileState& s = writable_state();
   const std::string p = normalize(path);
@@ -433,8 +442,14 @@ AppendableColumn H5File::create_column(std::string_view path, DType dtype,
   impl->file = file;
   impl->path = p;
   impl->dtype = dtype;
+  impl->row_shape = row_shape;
+  impl->row_size = checked_product(row_shape, "column '" + p + "'");
+  if (impl->row_size == 0) {
+    throw std::invalid_argument("column '" + p + "': row shape " + shape_text(row_shape) +
+                                " has a zero extent");
+  }
   impl->chunk_rows = options.chunk_rows;
-  impl->ds = create_extendible(s, p, dtype, {}, options.chunk_rows, options.gzip_level);
+  impl->ds = create_extendible(s, p, dtype, row_shape, options.chunk_rows, options.gzip_level);
   impl->attached = true;
   file->writers.push_back(impl.get());
   return AppendableColumn(std::move(impl));
@@ -457,7 +472,7 @@ FrameTable H5File::create_frame_table(std::string_view group,
   std::vector<AppendableColumn> made;
   made.reserve(columns.size());
   for (const ColumnSpec& c : columns)
-    made.push_back(create_column(join(g, c.name), c.dtype, options));
+    made.push_back(create_column(join(g, c.name), c.dtype, options, c.row_shape));
   TimeSeries index = create_time_series(join(g, "frame_rows"), {2}, DType::int64,
                                         {.chunk_frames = 64, .gzip_level = options.gzip_level});
   return FrameTable(std::move(names), std::move(made), std::move(index));

@@ -188,13 +188,15 @@ class H5File {
   // frame_shape {} makes a scalar series. The group must not already hold a series.
   TimeSeries create_time_series(std::string_view group, const Shape& frame_shape,
                                 DType dtype = DType::float64, const SeriesOptions& options = {});
-  // A flat 1-D dataset that grows as rows are appended.
+  // A dataset (rows, row_shape...) that grows as rows are appended: row_shape {} makes it a
+  // flat 1-D column, {2} a column of positions (rows, 2).
   AppendableColumn create_column(std::string_view path, DType dtype,
-                                 const ColumnOptions& options = {});
+                                 const ColumnOptions& options = {}, const Shape& row_shape = {});
 
   struct ColumnSpec {
     std::string name;
     DType dtype;
+    Shape row_shape = {};  // as create_column's
   };
   // A variable-length per-frame table (e.g. the micro-contact list): one AppendableColumn per
   // spec at <group>/<name>, plus the int64 time series <group>/frame_rows whose value is
@@ -248,14 +250,16 @@ class TimeSeries {
   std::unique_ptr<Impl> impl_;
 };
 
-// A growing 1-D dataset. Obtained from H5File::create_column or a FrameTable.
+// A growing dataset of rows (1-D, or rows of a fixed shape). Obtained from H5File::create_column
+// or a FrameTable.
 class AppendableColumn {
  public:
   AppendableColumn(AppendableColumn&&) noexcept;
   AppendableColumn& operator=(AppendableColumn&&) noexcept;
   ~AppendableColumn();  // flush(); errors go to stderr
 
-  // The overload must match the column's dtype (std::logic_error otherwise).
+  // The overload must match the column's dtype, and `rows` hold whole rows (a multiple of
+  // the row shape's size; std::logic_error otherwise).
   void append(std::span<const double> rows);
   void append(std::span<const std::int64_t> rows);
   void append(double row) { append(std::span<const double>(&row, 1)); }

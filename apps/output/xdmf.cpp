@@ -7,40 +7,49 @@
 namespace bearingsim::output {
 namespace {
 
-// A hyperslab of frame k of a (frames, N[, C]) dataset: the result is N values.
+// An HDF DataItem that reads a hyperslab of `dataset`, in libXdmf3's own form
+// `file:/dataset|start:stride:count:dataspace` (each a list over the dataset's axes).
+// ParaView's Xdmf3 readers (its default for .xdmf) read only this form: they take an
+// ItemType="HyperSlab" item's type before reading it, find none and crash (docs/output.md,
+// "ParaView").
+void hdf_slab(std::ostream& os, const std::string& h5, const std::string& dataset,
+              const std::string& dimensions, const std::vector<std::size_t>& start,
+              const std::vector<std::size_t>& count, const std::vector<std::size_t>& dataspace,
+              const char* number_type, const std::string& indent) {
+  const auto list = [&os](const std::vector<std::size_t>& values) {
+    for (std::size_t i = 0; i < values.size(); ++i) os << (i ? " " : "") << values[i];
+  };
+  os << indent << "<DataItem Dimensions=\"" << dimensions << "\" NumberType=\"" << number_type
+     << "\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << dataset << "|";
+  list(start);
+  os << ":";
+  list(std::vector<std::size_t>(start.size(), 1));
+  os << ":";
+  list(count);
+  os << ":";
+  list(dataspace);
+  os << "</DataItem>\n";
+}
+
+// Frame k of a (frames, N[, C]) dataset: N values (width 1: component `component` of C) or
+// N×width values (the positions, width = C = 2).
 void slab(std::ostream& os, const std::string& h5, const std::string& dataset, std::size_t frames,
           std::size_t k, std::size_t n, int components, int component, int width,
           const std::string& indent) {
-  os << indent << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << n;
-  if (width > 1) os << " " << width;
-  os << "\" Type=\"HyperSlab\">\n";
-  if (components > 1) {
-    os << indent << "  <DataItem Dimensions=\"3 3\" Format=\"XML\">" << k << " 0 " << component
-       << " 1 1 1 1 " << n << " " << width << "</DataItem>\n";
-    os << indent << "  <DataItem Dimensions=\"" << frames << " " << n << " " << components
-       << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << dataset
-       << "</DataItem>\n";
-  } else {
-    os << indent << "  <DataItem Dimensions=\"3 2\" Format=\"XML\">" << k << " 0 1 1 1 " << n
-       << "</DataItem>\n";
-    os << indent << "  <DataItem Dimensions=\"" << frames << " " << n
-       << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << dataset
-       << "</DataItem>\n";
-  }
-  os << indent << "</DataItem>\n";
+  const std::string dimensions = std::to_string(n) + (width > 1 ? " " + std::to_string(width) : "");
+  const auto c = static_cast<std::size_t>(components);
+  if (components > 1)
+    hdf_slab(os, h5, dataset, dimensions, {k, 0, static_cast<std::size_t>(component)},
+             {1, n, static_cast<std::size_t>(width)}, {frames, n, c}, "Float", indent);
+  else
+    hdf_slab(os, h5, dataset, dimensions, {k, 0}, {1, n}, {frames, n}, "Float", indent);
 }
 
 // Rows [offset, offset + count) of a 1-D dataset of `rows` values.
 void row_slab(std::ostream& os, const std::string& h5, const std::string& dataset, std::size_t rows,
-              std::size_t offset, std::size_t count, const std::string& indent) {
-  os << indent << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << count
-     << "\" Type=\"HyperSlab\">\n"
-     << indent << "  <DataItem Dimensions=\"3 1\" Format=\"XML\">" << offset << " 1 " << count
-     << "</DataItem>\n"
-     << indent << "  <DataItem Dimensions=\"" << rows
-     << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << dataset
-     << "</DataItem>\n"
-     << indent << "</DataItem>\n";
+              std::size_t offset, std::size_t count, const std::string& indent,
+              const char* number_type = "Float") {
+  hdf_slab(os, h5, dataset, std::to_string(count), {offset}, {count}, {rows}, number_type, indent);
 }
 
 // Frame k of a ragged part (XdmfPart::frame_rows): nothing when the frame has no rows.
@@ -52,18 +61,12 @@ void write_ragged_part(std::ostream& os, const std::string& h5, const XdmfPart& 
   const std::string in = "            ";
   os << "        <Grid Name=\"" << p.name << "\" GridType=\"Uniform\">\n"
      << "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << count
-     << "\" NodesPerElement=\"1\">\n"
-     << in << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << count
-     << "\" Type=\"HyperSlab\">\n"
-     << in << "  <DataItem Dimensions=\"3 1\" Format=\"XML\">0 1 " << count << "</DataItem>\n"
-     << in << "  <DataItem Dimensions=\"" << p.particles
-     << "\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << p.vertex_dataset
-     << "</DataItem>\n"
-     << in << "</DataItem>\n"
-     << "          </Topology>\n"
-     << "          <Geometry GeometryType=\"X_Y\">\n";
-  row_slab(os, h5, p.x_dataset, total, offset, count, in);
-  row_slab(os, h5, p.y_dataset, total, offset, count, in);
+     << "\" NodesPerElement=\"1\">\n";
+  row_slab(os, h5, p.vertex_dataset, p.particles, 0, count, in, "Int");
+  os << "          </Topology>\n"
+     << "          <Geometry GeometryType=\"XY\">\n";
+  hdf_slab(os, h5, p.position_dataset, std::to_string(count) + " 2", {offset, 0}, {count, 2},
+           {total, 2}, "Float", in);
   os << "          </Geometry>\n";
   for (const XdmfScalar& f : p.fields) {
     os << "          <Attribute Name=\"" << f.name

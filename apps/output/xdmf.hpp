@@ -2,7 +2,7 @@
 // ParaView (or VisIt) opens the particles with their fields over time: a plain XML text
 // file beside results.h5 that points into it. Each output time is a spatial collection of
 // one point cloud (Polyvertex) per part, its geometry and fields read as hyperslabs of
-// the frame-first time series.
+// the frame-first time series (in libXdmf3's form, which ParaView's default readers read).
 #pragma once
 
 #include <array>
@@ -31,10 +31,9 @@ struct XdmfPart {
   std::string vertex_dataset;    // (N) int64 0..N−1: the point cloud's connectivity
   std::vector<XdmfScalar> fields;
   // A table of rows (the micro-contacts): frame k's points are rows [offset, offset + count)
-  // of the 1-D datasets x_dataset, y_dataset and of each field's (a (rows) dataset); a frame
-  // without rows leaves the part out. vertex_dataset then holds 0..(largest count − 1).
+  // of position_dataset (rows, 2) and of each field's (a (rows) dataset); a frame without
+  // rows leaves the part out. vertex_dataset then holds 0..(largest count − 1).
   std::shared_ptr<const std::vector<std::array<std::size_t, 2>>> frame_rows;
-  std::string x_dataset, y_dataset;
 };
 
 // `h5_name` is the HDF5 file's name as seen from the XDMF file's folder. Writes to a

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <span>
 
 #include "run/setup.hpp"
 
@@ -187,17 +188,20 @@ MicroContactChannel::MicroContactChannel(Recorder& recorder)
                                                  {"particle", DType::int64},
                                                  {"normal_force", DType::float64},
                                                  {"x", DType::float64},
-                                                 {"y", DType::float64}})) {
+                                                 {"y", DType::float64},
+                                                 {"position", DType::float64, {2}}})) {
   recorder.file().set_attribute("/observables/micro_contacts", "race", "0 = outer, 1 = inner");
   set_unit(recorder.file(), "/observables/micro_contacts/normal_force", "N");
   set_unit(recorder.file(), "/observables/micro_contacts/x", "m");
   set_unit(recorder.file(), "/observables/micro_contacts/y", "m");
+  // (x, y) again as one (rows, 2) dataset: ParaView's Xdmf3 readers draw points only from
+  // XY geometry, not from separate X and Y items (docs/output.md, "ParaView").
+  set_unit(recorder.file(), "/observables/micro_contacts/position", "m");
   frame_rows_ = std::make_shared<std::vector<std::array<std::size_t, 2>>>();
   output::XdmfPart part;
   part.name = "micro_contacts";
   part.frame_rows = frame_rows_;
-  part.x_dataset = "/observables/micro_contacts/x";
-  part.y_dataset = "/observables/micro_contacts/y";
+  part.position_dataset = "/observables/micro_contacts/position";
   part.vertex_dataset = "/observables/micro_contacts/vertex_index";
   part.fields = {{"normal_force", "/observables/micro_contacts/normal_force"}};
   recorder.add_xdmf_part(std::move(part));
@@ -211,6 +215,8 @@ void MicroContactChannel::append(long long step, double t, mechanics::BearingMod
     table_.column(3).append(c.normal_force);
     table_.column(4).append(c.x);
     table_.column(5).append(c.y);
+    const double xy[2] = {c.x, c.y};
+    table_.column(6).append(std::span<const double>(xy, 2));
   }
   const std::size_t count = model.micro_contacts().size();
   frame_rows_->push_back({rows_, count});

@@ -29,6 +29,12 @@ namespace fs = std::filesystem;
 using bearingsim::app::testing::fresh_dir;
 
 namespace {
+// The cases each test runs; docs/output.md ("Fuzz test") quotes them
+// (Fuzz.TheDocumentedCountsAreTheTestsOwn).
+constexpr int set_cases = 300, scene_file_cases = 100, short_run_cases = 16;
+}  // namespace
+
+namespace {
 
 // A fresh seed each run, printed with every failure; BEARINGSIM_FUZZ_SEED=N replays one.
 unsigned fuzz_seed() {
@@ -224,7 +230,7 @@ TEST(Fuzz, HostileSetValuesAreAcceptedOrRefusedWithOneLineNamingTheKey) {
   const std::vector<std::string> keys = scene_keys();
   ASSERT_GT(keys.size(), 50u);
   std::map<int, int> outcomes;
-  const int cases = 300;
+  const int cases = set_cases;
   for (int i = 0; i < cases; ++i) {
     const std::string key = hostile_key(keys, random);
     const std::string value = hostile_value(random);
@@ -255,7 +261,7 @@ TEST(Fuzz, MutatedSceneFilesAreAcceptedOrRefusedWithOneLine) {
   const fs::path dir = fresh_dir("fuzz_scenes");
   fs::create_directories(dir);
   std::map<int, int> outcomes;
-  const int cases = 100;
+  const int cases = scene_file_cases;
   for (int i = 0; i < cases; ++i) {
     std::string text = base;
     // Replace the value of a random "key = value" line, or cut the file, or add bytes.
@@ -297,7 +303,7 @@ TEST(Fuzz, VeryShortRunsLeaveACompleteFolderOrNothing) {
   std::mt19937 random(seed);
   const std::vector<std::string> keys = scene_keys();
   std::map<int, int> outcomes;
-  const int cases = 16;
+  const int cases = short_run_cases;
   for (int i = 0; i < cases; ++i) {
     const std::string key = keys[random() % keys.size()];
     const std::string value = hostile_value(random);
@@ -337,4 +343,22 @@ TEST(Fuzz, VeryShortRunsLeaveACompleteFolderOrNothing) {
   }
   std::printf("fuzz very short runs: seed %u, %d cases: %d exit 0, %d exit 2, %d interrupted\n",
               seed, cases, outcomes[0], outcomes[2], outcomes[130]);
+}
+
+// The counts docs/output.md gives for the three tests are the ones they run.
+TEST(Fuzz, TheDocumentedCountsAreTheTestsOwn) {
+  std::ifstream in(fs::path(BEARINGSIM_TEST_DATA_DIR) / ".." / "docs" / "output.md");
+  ASSERT_TRUE(in) << "docs/output.md";
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string doc = text.str();
+  const std::size_t start = doc.find("## Fuzz test");
+  ASSERT_NE(start, std::string::npos) << "docs/output.md has no \"## Fuzz test\"";
+  doc = doc.substr(start, doc.find("\n## ", start + 1) - start);
+  for (char& c : doc)
+    if (c == '\n') c = ' ';  // the paragraph's line breaks fall anywhere
+  const auto count_of = [](int n) { return std::to_string(n) + " "; };
+  EXPECT_NE(doc.find(count_of(set_cases) + "`--set` cases"), std::string::npos) << doc;
+  EXPECT_NE(doc.find(count_of(scene_file_cases) + "mutated scene files"), std::string::npos) << doc;
+  EXPECT_NE(doc.find(count_of(short_run_cases) + "twenty-step runs"), std::string::npos) << doc;
 }

@@ -467,6 +467,32 @@ TEST_F(H5FileTest, ColumnsGrowAcrossChunks) {
   EXPECT_EQ(f.dataset_dtype("/table/ball"), DType::int64);
 }
 
+// A column of (rows, 2) positions (the micro-contacts' `position`): whole rows only, across
+// chunk boundaries, read back as (rows, 2) in the order appended.
+TEST_F(H5FileTest, ColumnsOfPositionsKeepTheirRows) {
+  const fs::path path = file("positions.h5");
+  std::vector<double> expected;
+  {
+    H5File f = H5File::create(path);
+    AppendableColumn xy =
+        f.create_column("/table/position", DType::float64, {.chunk_rows = 4}, {2});
+    EXPECT_THROW(f.create_column("/table/none", DType::float64, {}, {0}), std::invalid_argument);
+    for (std::size_t rows : {3u, 0u, 5u, 1u, 4u}) {  // 13 rows over chunks of 4
+      std::vector<double> block(2 * rows);
+      for (std::size_t v = 0; v < block.size(); ++v) block[v] = double(expected.size() + v) + 0.25;
+      xy.append(block);
+      expected.insert(expected.end(), block.begin(), block.end());
+    }
+    EXPECT_EQ(xy.size(), 13u);  // rows, not values
+    EXPECT_THROW(xy.append(std::vector<double>{1.0, 2.0, 3.0}), std::logic_error);  // 1.5 rows
+    EXPECT_EQ(xy.size(), 13u);
+  }
+  H5File f = H5File::open_read_only(path);
+  const Array<double> back = f.read_double_dataset("/table/position");
+  EXPECT_EQ(back.shape, (Shape{13, 2}));
+  EXPECT_EQ(back.values, expected);
+}
+
 TEST_F(H5FileTest, FrameTableStoresVariableLengthFrames) {
   const fs::path path = file("contacts.h5");
   const std::vector<std::size_t> rows_per_frame{3, 0, 5, 1, 0, 0, 9, 2};

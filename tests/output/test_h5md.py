@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """results.h5 checked against the H5MD 1.1 specification (docs/output.md, "H5MD").
 
-    python3 tests/output/test_h5md.py BEARINGSIM SCENES_DIR
+    python3 tests/output/test_h5md.py BEARINGSIM SCENES_DIR [RUNS_DIR]
 
-Runs short versions of shipped scenes (rigid dry, lubricated, elastic rings) with the CLI and
-reads each results.h5 with h5py:
+Runs short versions of shipped scenes (rigid dry, lubricated, elastic rings, the inverter
+drive) with the CLI, and checks as well every run folder in RUNS_DIR (tests/output/test_xdmf.py
+writes a short run of every shipped scene and its defect runs there); reads each results.h5
+with h5py:
 - the /h5md group: `version` an integer array [1, 1]; `author` with a string `name`;
   `creator` with string `name` = "bearingsim" and `version` = what `bearingsim --version`
   prints;
@@ -56,6 +58,7 @@ DIMENSIONLESS = [
     r"/observables/micro_contacts/(ball|race|particle|vertex_index)",
     r"/observables/micro_contacts/frame_rows/value",
     r"/particles/\w+/vertex_index",
+    r"/particles/\w+/defect",
     r"/observables/drive/(bvr_closed_form|bvr_measured|discharges|from_rest)",
     r"/observables/discharges/(ball|race)",
 ]
@@ -72,6 +75,7 @@ EXPECTED_UNITS = {
     r"/observables/energy/value": "J",
     r"/observables/capacitance/value": "F",
     r"/observables/micro_contacts/normal_force": "N",
+    r"/observables/micro_contacts/(x|y|position)": "m",
     r"/particles/\w+/(stress|von_mises)/value": "Pa",
     r"/observables/drive/(window_time|time)": "s",
     r"/observables/drive/(critical_voltage|threshold|common_mode|bearing_voltage)": "V",
@@ -275,7 +279,7 @@ def check_drive(f, label):
 
 
 def main():
-    if len(sys.argv) != 3:
+    if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
     cli, scenes = sys.argv[1], Path(sys.argv[2])
     line = subprocess.run([cli, "--version"], capture_output=True, text=True, check=True).stdout
@@ -297,6 +301,20 @@ def main():
                     check_open_flag(f, scene)
                 if scene == "6208_inverter":
                     check_drive(f, scene)
+    folders = sorted(Path(sys.argv[3]).glob("*/results.h5")) if len(sys.argv) == 4 else []
+    if len(sys.argv) == 4:
+        check(f"{len(folders)} run folders in {sys.argv[3]}", len(folders) >= 13)
+    for path in folders:
+        label = path.parent.name
+        with h5py.File(path, "r") as f:
+            check_h5md_group(f, label, version)
+            check_boxes(f, label)
+            check_time_dependent(f, label)
+            check_units(f, label)
+            if "/observables/resistance" in f:
+                check_open_flag(f, label)
+            if "/observables/drive" in f:
+                check_drive(f, label)
     print(f"{passed} passed, {failed} failed")
     sys.exit(0 if failed == 0 else 1)
 

@@ -2,30 +2,38 @@
 """results.xdmf read back (docs/output.md, "ParaView"): every run's folder opens in ParaView's
 XDMF readers.
 
-    python3 tests/output/test_xdmf.py BEARINGSIM SCENES_DIR
+    python3 tests/output/test_xdmf.py BEARINGSIM SCENES_DIR [OUT_DIR]
 
-Runs short versions of shipped scenes (rigid static, rigid dynamic, lubricated, elastic rings
-with the stress field) and parses each results.xdmf as XML (XDMF 3):
+Runs a short version of every shipped scene (each data/scenes/*.toml and the embedded default
+scene: the same keys, only fewer particles, steps and frames) into OUT_DIR (a scratch folder
+when not given; tests/output/test_paraview.py then opens every folder there in ParaView) and
+parses each results.xdmf as XML (XDMF 3), the way ParaView's Xdmf3 readers resolve it:
 - a temporal collection with one spatial collection per frame of results.h5, its Time the
   frame's time in /particles/balls/position/time;
 - in every frame the parts balls, cage, shaft, outer_ring and inner_ring (and housing with
   elastic rings), each a Polyvertex point cloud whose NumberOfElements is its point count;
 - every HDF5 DataItem names an existing dataset of results.h5 with exactly the declared
-  dimensions; every HyperSlab's start/stride/count lies inside it and selects as many values
-  as the slab declares; geometry is N×2, every attribute N values;
+  dimensions, or a hyperslab of one in libXdmf3's form `results.h5:/path|start:stride:count:
+  dataspace` whose dataspace is the dataset's shape, whose selection lies inside it and
+  selects as many values as the item declares; geometry is N×2 (XY), every attribute N values;
+- nothing ParaView 5.11's Xdmf3 readers cannot read: no ItemType="HyperSlab" or "Function"
+  item and no X_Y geometry (they crash on both: docs/output.md, "ParaView");
 - the micro-contacts (effects.micro_contacts) are a part in every frame with contacts, its
   points and normal_force frame k's rows of /observables/micro_contacts;
 - what the slabs select is right: the balls' glyph radius is the catalogue's 6.3 mm, the cage
-  elements sit on the pitch circle (R_i + R_o)/2 = 30.3 mm, the ball centres within a
-  micrometre-scale deflection of it, and the elastic stress attribute reads the dataset's
-  frame k.
+  elements sit on the pitch circle (R_i + R_o)/2 = 30.3 mm, the ball centres within 0.1 mm of
+  it (plus a race spall's depth, which a ball drops into), the balls' geometry is frame k of
+  /particles/balls/position, the micro-contacts' position is (x, y) of frame k's rows, and the
+  elastic stress attribute reads the dataset's frame k.
 Prints one line per check and "N passed, M failed"; exit code 0 when all passed.
 """
 
 import json
+import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import tomllib
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -33,16 +41,35 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-SMALL = ["--set", "rings.particles=4000"]
+def settings(**keys):
+    return [a for key, value in keys.items() for a in ("--set", f"{key.replace('__', '.')}={value}")]
+
+
+# Short versions of the shipped scenes: fewer particles, a shorter run with the ramps inside it,
+# a few frames; every other key as shipped. The snapshot lists (past these ends) are emptied and
+# the healthy twins of the diagnosis scenes left out (the diagnosis is not what is read here).
+SMALL = settings(rings__particles=4000)
+RIGID_SHORT = SMALL + settings(time__dt="2e-8", time__duration=0.0004, shaft__ramp_start=0.0001,
+                               shaft__ramp=0.0001, output__interval=0.0001)
+DIAGNOSED = RIGID_SHORT + settings(diagnosis__baseline='"none"')
+ELASTIC_SHORT = settings(rings__particles=1500, rings__threads=1, time__duration=0.00004,
+                         time__dt="2e-8", output__interval=0.00002, load__ramp=0.00002)
+NO_SNAPSHOTS = settings(output__snapshots="[]")
 RUNS = {
-    "6208_rigid_static": SMALL + ["--set", "time.duration=0.0005"],
-    "6208_rigid_dynamic": SMALL + ["--set", "time.dt=2e-8", "--set", "time.duration=0.0003",
-                                   "--set", "shaft.ramp_start=0.0001", "--set", "shaft.ramp=0.0001"],
-    "6208_lubricated": SMALL + ["--set", "time.duration=0.0005", "--set", "time.dt=1e-7"],
-    "6208_elastic_static": ["--set", "rings.particles=1500", "--set", "rings.threads=1", "--set",
-                            "time.duration=0.00004", "--set", "time.dt=2e-8", "--set",
-                            "output.interval=0.00002", "--set", "load.ramp=0.00002", "--set",
-                            "effects.stress=true"],
+    "default": RIGID_SHORT + NO_SNAPSHOTS,  # the embedded default scene (no scene file)
+    "6208_rigid_static": SMALL + settings(time__duration=0.0005),
+    "6208_rigid_dynamic": RIGID_SHORT + NO_SNAPSHOTS,
+    "6208_physical_dynamic": RIGID_SHORT + NO_SNAPSHOTS,
+    "6208_lubricated": SMALL + settings(time__duration=0.0005, time__dt="1e-7"),
+    "6208_inverter": SMALL + settings(time__duration=0.0005, time__dt="1e-7",
+                                      output__interval=0.0001),
+    "6208_unbalance": DIAGNOSED,
+    "6208_defect_inner": DIAGNOSED + settings(output__inner_ring_frames="true"),
+    "6208_defect_outer": DIAGNOSED,
+    "6208_defect_ball": DIAGNOSED,
+    "6208_elastic_static": ELASTIC_SHORT + settings(effects__stress="true"),
+    "6208_elastic_dynamic": ELASTIC_SHORT + NO_SNAPSHOTS + settings(shaft__ramp_start=0.00001,
+                                                                    shaft__ramp=0.00002),
 }
 BALL_RADIUS, PITCH_RADIUS = 0.0063, 0.5 * (0.024 + 0.0366)  # data/bearings/6208.toml
 
@@ -63,44 +90,66 @@ def dims(item):
     return tuple(int(d) for d in item.get("Dimensions").split())
 
 
-def read_item(item, h5, problems):
-    """The values a DataItem selects (HDF, XML or HyperSlab), checking it against the file."""
+def read_item(item, h5, problems, frame=None):
+    """The values a DataItem selects (XML, or HDF: a whole dataset or a hyperslab of it in
+    libXdmf3's `file:/path|start:stride:count:dataspace` form), checked against the file; a
+    slab of a time series (`.../value`, frame first) must select frame `frame`."""
     kind = item.get("ItemType", "Uniform")
-    if kind == "HyperSlab":
-        selection, source = list(item)
-        sel = np.array(selection.text.split(), int).reshape(dims(selection))
-        data = read_item(source, h5, problems)
-        if data is None:
-            return None
-        start, stride, count = sel
-        if len(start) != data.ndim or np.any(start + stride * (count - 1) >= data.shape):
-            problems.append(f"hyperslab {sel.tolist()} outside {data.shape}")
-            return None
-        slices = tuple(slice(a, a + s * c, s) for a, s, c in zip(start, stride, count))
-        picked = data[slices]
-        if picked.size != int(np.prod(dims(item))):
-            problems.append(f"hyperslab selects {picked.size}, declares {dims(item)}")
-            return None
-        return picked.reshape(dims(item))
+    if kind != "Uniform":
+        problems.append(f"a DataItem of ItemType {kind} (ParaView's Xdmf3 readers crash on it)")
+        return None
     if item.get("Format") == "XML":
         return np.array(item.text.split(), float).reshape(dims(item))
-    file_name, path = item.text.strip().split(":", 1)
+    if item.get("Format") != "HDF" or item.get("Precision") != "8" or item.get(
+            "NumberType") not in ("Float", "Int"):
+        problems.append(f"{item.text.strip()}: format {item.attrib}")
+        return None
+    reference, *selection = item.text.strip().split("|")
+    file_name, path = reference.split(":", 1)
     if file_name != "results.h5":
         problems.append(f"{item.text.strip()}: not results.h5")
         return None
     if path not in h5 or not isinstance(h5[path], h5py.Dataset):
         problems.append(f"{path}: no such dataset")
         return None
-    if h5[path].shape != dims(item):
-        problems.append(f"{path}: shape {h5[path].shape}, declared {dims(item)}")
+    dataset = h5[path]
+    want_kind = "f" if item.get("NumberType") == "Float" else "i"
+    if dataset.dtype.kind != want_kind or dataset.dtype.itemsize != 8:
+        problems.append(f"{path}: {dataset.dtype}, declared {item.get('NumberType')}")
         return None
-    return h5[path][()]
+    if not selection:
+        if dataset.shape != dims(item):
+            problems.append(f"{path}: shape {dataset.shape}, declared {dims(item)}")
+            return None
+        return dataset[()]
+    parts = [np.array(x.split(), int) for x in selection[0].split(":")]
+    if len(selection) != 1 or len(parts) != 4 or len({len(x) for x in parts}) != 1:
+        problems.append(f"{item.text.strip()}: not start:stride:count:dataspace")
+        return None
+    start, stride, count, dataspace = parts
+    if tuple(dataspace) != dataset.shape:
+        problems.append(f"{path}: shape {dataset.shape}, the slab's dataspace {dataspace.tolist()}")
+        return None
+    if np.any(count < 1) or np.any(start + stride * (count - 1) >= dataspace):
+        problems.append(f"{path}: slab {selection[0]} outside {dataset.shape}")
+        return None
+    if int(np.prod(count)) != int(np.prod(dims(item))):
+        problems.append(f"{path}: slab selects {int(np.prod(count))}, declares {dims(item)}")
+        return None
+    if path.endswith("/value") and frame is not None and (start[0] != frame or count[0] != 1):
+        problems.append(f"{path}: slab {selection[0]} is not frame {frame}")
+        return None
+    slices = tuple(slice(a, a + s * c, s) for a, s, c in zip(start, stride, count))
+    return dataset[slices].reshape(dims(item))
 
 
 def check_run(name, folder):
     summary = json.loads((folder / "summary.json").read_text())
     check(summary["output"].get("xdmf") == "results.xdmf", f"{name}: the summary names results.xdmf")
     root = ET.parse(folder / "results.xdmf").getroot()
+    # A ball over a race spall drops into it by up to the spall's depth.
+    defects = tomllib.loads((folder / "scene.toml").read_text()).get("defects", [])
+    spall_depth = max([d["depth_m"] for d in defects if d["kind"].endswith("race_spall")], default=0)
     check(root.tag == "Xdmf" and root.get("Version") == "3.0", f"{name}: an XDMF 3 document")
     temporal = root.find("Domain/Grid")
     frames = temporal.findall("Grid")
@@ -130,21 +179,21 @@ def check_run(name, folder):
                 n = int(topology.get("NumberOfElements"))
                 if topology.get("TopologyType") != "Polyvertex":
                     problems.append(f"{part_name}: topology {topology.get('TopologyType')}")
-                connectivity = read_item(topology.find("DataItem"), h5, problems)
+                connectivity = read_item(topology.find("DataItem"), h5, problems, k)
                 if connectivity is not None and not np.array_equal(connectivity, np.arange(n)):
                     problems.append(f"{part_name}: connectivity is not 0..{n - 1}")
                 geometry_node = grid.find("Geometry")
-                if geometry_node.get("GeometryType") == "X_Y":  # one item per coordinate
-                    x, y = (read_item(item, h5, problems) for item in geometry_node)
-                    geometry = None if x is None or y is None else np.column_stack([x, y])
-                else:
-                    geometry = read_item(geometry_node.find("DataItem"), h5, problems)
+                if geometry_node.get("GeometryType") != "XY" or len(geometry_node) != 1:
+                    problems.append(f"{part_name}: geometry {geometry_node.get('GeometryType')} "
+                                    f"of {len(geometry_node)} items (ParaView reads XY of one)")
+                    continue
+                geometry = read_item(geometry_node.find("DataItem"), h5, problems, k)
                 if geometry is None or geometry.shape != (n, 2):
                     problems.append(f"{part_name}: geometry {None if geometry is None else geometry.shape}")
                     continue
                 attributes = {}
                 for attribute in grid.findall("Attribute"):
-                    a = read_item(attribute.find("DataItem"), h5, problems)
+                    a = read_item(attribute.find("DataItem"), h5, problems, k)
                     if a is None or a.size != n:
                         problems.append(f"{part_name}.{attribute.get('Name')}: not {n} values")
                         continue
@@ -154,7 +203,7 @@ def check_run(name, folder):
                     if not np.allclose(attributes.get("radius", []), BALL_RADIUS, rtol=1e-12):
                         problems.append(f"frame {k}: ball radius {attributes.get('radius')}")
                     r = np.hypot(geometry[:, 0], geometry[:, 1])
-                    if np.max(np.abs(r - PITCH_RADIUS)) > 1e-4:
+                    if np.max(np.abs(r - PITCH_RADIUS)) > 1e-4 + spall_depth:
                         problems.append(f"frame {k}: ball centres at {r.min()}..{r.max()} m")
                     if not np.array_equal(geometry, h5["/particles/balls/position/value"][k]):
                         problems.append(f"frame {k}: ball geometry is not frame {k}'s")
@@ -165,6 +214,8 @@ def check_run(name, folder):
                 if part_name == "micro_contacts":
                     mc = "/observables/micro_contacts/"
                     xy = np.column_stack([h5[mc + "x"][contact_rows], h5[mc + "y"][contact_rows]])
+                    if not np.array_equal(h5[mc + "position"][contact_rows], xy):
+                        problems.append(f"frame {k}: micro_contacts/position is not (x, y)")
                     if not (np.array_equal(geometry, xy) and np.array_equal(
                             attributes.get("normal_force"), h5[mc + "normal_force"][contact_rows])):
                         problems.append(f"frame {k}: micro_contacts are not frame {k}'s rows")
@@ -188,9 +239,6 @@ def check_run(name, folder):
 # --- defects and the turning inner ring (docs/output.md, "Defects" and "ParaView") ---------
 
 FLAG_RECESSED, FLAG_PIT_EDGE, FLAG_CRACK_FACE, FLAG_BALL_FLAT = 1, 2, 4, 8
-RIGID_DEFECT = SMALL + ["--set", "time.dt=2e-8", "--set", "time.duration=0.0004", "--set",
-                        "shaft.ramp_start=0.0001", "--set", "shaft.ramp=0.0001", "--set",
-                        "output.interval=0.0001", "--set", "diagnosis.baseline=\"none\""]
 ELASTIC_DEFECTS = """
 [[defects]]
 kind = "outer_race_spall"
@@ -214,8 +262,8 @@ def frame_part(folder, k, part):
     grid = root.find("Domain/Grid").findall("Grid")[k].find(f"Grid[@Name='{part}']")
     problems = []
     with h5py.File(folder / "results.h5", "r", locking=False) as h5:
-        geometry = read_item(grid.find("Geometry/DataItem"), h5, problems)
-        attributes = {a.get("Name"): read_item(a.find("DataItem"), h5, problems)
+        geometry = read_item(grid.find("Geometry/DataItem"), h5, problems, k)
+        attributes = {a.get("Name"): read_item(a.find("DataItem"), h5, problems, k)
                       for a in grid.findall("Attribute")}
     return geometry, attributes, problems
 
@@ -248,13 +296,11 @@ def check_rigid_defects(cli, scenes, tmp):
     """An inner-race spall with output.inner_ring_frames: the recessed particles are those that
     differ from the healthy twin's packing, by the depth; the turning ring is shaft + R·local."""
     scene = scenes / "6208_defect_inner.toml"
-    folder, healthy = tmp / "defect_inner", tmp / "defect_inner_healthy"
-    subprocess.run([cli, "run", str(scene), "--quiet", "--out", str(folder), *RIGID_DEFECT,
-                    "--set", "output.inner_ring_frames=true"], check=True)
+    folder, healthy = tmp / "6208_defect_inner", tmp / "defect_inner_healthy"  # the first: RUNS'
     text = scene.read_text().split("[[defects]]")[0]
     (tmp / "healthy.toml").write_text(text)
     subprocess.run([cli, "run", str(tmp / "healthy.toml"), "--quiet", "--out", str(healthy),
-                    *RIGID_DEFECT], check=True)
+                    *DIAGNOSED], check=True)
     summary = json.loads((folder / "summary.json").read_text())
     with h5py.File(folder / "results.h5", "r") as h5, h5py.File(healthy / "results.h5", "r") as h0:
         local, flags = h5["/particles/inner_ring/position"][()], h5["/particles/inner_ring/defect"][()]
@@ -285,9 +331,7 @@ def check_rigid_defects(cli, scenes, tmp):
     check(worst < 1e-15 and shaft_angle[k_last] > 0.05,
           f"defect_inner: the inner ring of every frame is shaft + R(angle)·local (max error "
           f"{worst:.2g} m; turned {shaft_angle[k_last]:.3g} rad by the last frame), with its defect flags")
-    ball = tmp / "defect_ball"
-    subprocess.run([cli, "run", str(scenes / "6208_defect_ball.toml"), "--quiet", "--out", str(ball),
-                    *RIGID_DEFECT], check=True)
+    ball = tmp / "6208_defect_ball"  # RUNS' run
     spalled = [d["ball"] for d in tomllib.loads((scenes / "6208_defect_ball.toml").read_text())["defects"]]
     _, attributes, problems = frame_part(ball, 0, "balls")
     want = np.zeros(9, int)
@@ -303,7 +347,7 @@ def check_elastic_defects(cli, scenes, tmp):
     touching pairs its segment crosses (docs/model.md §10.3), counted as the summary's cut_bonds."""
     base = (scenes / "6208_elastic_static.toml").read_text()
     (tmp / "elastic_defects.toml").write_text(base + ELASTIC_DEFECTS)
-    settings = RUNS["6208_elastic_static"][:-2]  # without the stress field
+    settings = ELASTIC_SHORT  # without the stress field
     folder, healthy = tmp / "elastic_defects", tmp / "elastic_healthy"
     subprocess.run([cli, "run", str(tmp / "elastic_defects.toml"), "--quiet", "--out", str(folder),
                     *settings], check=True)
@@ -352,14 +396,23 @@ def check_elastic_defects(cli, scenes, tmp):
 
 def main():
     cli, scenes = sys.argv[1], Path(sys.argv[2])
-    with tempfile.TemporaryDirectory() as tmp:
-        for name, settings in RUNS.items():
-            out = Path(tmp) / name
-            subprocess.run([cli, "run", str(scenes / f"{name}.toml"), "--quiet", "--out", str(out),
-                            *settings], check=True)
+    shipped = {p.stem for p in scenes.glob("*.toml")}
+    check(shipped == set(RUNS), f"every shipped scene is read back: {len(RUNS)} runs, "
+          f"data/scenes has {sorted(shipped)}")
+    with tempfile.TemporaryDirectory() as scratch:
+        tmp = Path(sys.argv[3]) if len(sys.argv) > 3 else Path(scratch)
+        shutil.rmtree(tmp, ignore_errors=True)
+        tmp.mkdir(parents=True)
+        for name, keys in RUNS.items():
+            out = tmp / name
+            # "default" is the embedded scene, run as the README's first command runs it.
+            scene = [] if name == "default" else [str(scenes / f"{name}.toml")]
+            started = time.monotonic()
+            subprocess.run([cli, "run", *scene, "--quiet", "--out", str(out), *keys], check=True)
+            print(f"     {name}: {time.monotonic() - started:.1f} s")
             check_run(name, out)
-        check_rigid_defects(cli, scenes, Path(tmp))
-        check_elastic_defects(cli, scenes, Path(tmp))
+        check_rigid_defects(cli, scenes, tmp)
+        check_elastic_defects(cli, scenes, tmp)
     print(f"{passed} passed, {failed} failed")
     return 0 if failed == 0 and passed > 0 else 1
 
