@@ -1,4 +1,4 @@
-#include "run/study.hpp"
+#include "commands/study.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,10 +6,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "commands/cases.hpp"
+#include "commands/static.hpp"
 #include "output/json_file.hpp"
-#include "run/cases.hpp"
 #include "run/setup.hpp"
-#include "run/static.hpp"
 
 namespace bearingsim::app {
 namespace {

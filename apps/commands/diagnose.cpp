@@ -1,4 +1,4 @@
-#include "run/diagnose.hpp"
+#include "commands/diagnose.hpp"
 
 #include <cstdio>
 #include <iomanip>
@@ -6,9 +6,9 @@
 #include "mechanics/theory.hpp"
 #include "output/json_file.hpp"
 #include "output/run_folder.hpp"
-#include "run/diagnosis_summary.hpp"
 #include "run/run_command.hpp"
 #include "run/setup.hpp"
+#include "summary/diagnosis_summary.hpp"
 
 namespace bearingsim::app {
 namespace {
