@@ -98,8 +98,9 @@ set_tests_properties(output.folder_carries_provenance_and_reruns_from_its_scene
                      output.results_xdmf_opens_in_paraview PROPERTIES TIMEOUT 300
                      ENVIRONMENT "BEARINGSIM_CACHE=${CMAKE_BINARY_DIR}/packing-cache"
                      ENVIRONMENT_MODIFICATION "OMP_WAIT_POLICY=set:passive")
+# 16 short runs: seconds in Release, minutes under the dev preset's sanitizers.
 set_tests_properties(output.results_xdmf_reads_back_against_results_h5 PROPERTIES
-                     FIXTURES_SETUP xdmf_runs)
+                     FIXTURES_SETUP xdmf_runs TIMEOUT 600)
 set_tests_properties(output.results_xdmf_opens_in_paraview PROPERTIES
                      FIXTURES_REQUIRED xdmf_runs SKIP_RETURN_CODE 77)
 

@@ -56,7 +56,8 @@ ELASTIC_SHORT = settings(rings__particles=1500, rings__threads=1, time__duration
                          time__dt="2e-8", output__interval=0.00002, load__ramp=0.00002)
 NO_SNAPSHOTS = settings(output__snapshots="[]")
 RUNS = {
-    "default": RIGID_SHORT + NO_SNAPSHOTS,  # the embedded default scene (no scene file)
+    "embedded_default": RIGID_SHORT + NO_SNAPSHOTS,  # the embedded default scene (no file)
+    "default": RIGID_SHORT + NO_SNAPSHOTS,
     "6208_rigid_static": SMALL + settings(time__duration=0.0005),
     "6208_rigid_dynamic": RIGID_SHORT + NO_SNAPSHOTS,
     "6208_physical_dynamic": RIGID_SHORT + NO_SNAPSHOTS,
@@ -397,16 +398,16 @@ def check_elastic_defects(cli, scenes, tmp):
 def main():
     cli, scenes = sys.argv[1], Path(sys.argv[2])
     shipped = {p.stem for p in scenes.glob("*.toml")}
-    check(shipped == set(RUNS), f"every shipped scene is read back: {len(RUNS)} runs, "
-          f"data/scenes has {sorted(shipped)}")
+    check(shipped | {"embedded_default"} == set(RUNS), f"every shipped scene is read back: "
+          f"{len(RUNS)} runs, the embedded default scene and data/scenes' {sorted(shipped)}")
     with tempfile.TemporaryDirectory() as scratch:
         tmp = Path(sys.argv[3]) if len(sys.argv) > 3 else Path(scratch)
         shutil.rmtree(tmp, ignore_errors=True)
         tmp.mkdir(parents=True)
         for name, keys in RUNS.items():
             out = tmp / name
-            # "default" is the embedded scene, run as the README's first command runs it.
-            scene = [] if name == "default" else [str(scenes / f"{name}.toml")]
+            # The embedded scene is run as the README's first command runs it: no scene file.
+            scene = [] if name == "embedded_default" else [str(scenes / f"{name}.toml")]
             started = time.monotonic()
             subprocess.run([cli, "run", *scene, "--quiet", "--out", str(out), *keys], check=True)
             print(f"     {name}: {time.monotonic() - started:.1f} s")
