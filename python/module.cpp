@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "commands/compare.hpp"
+#include "commands/measurement.hpp"
+#include "commands/sweep.hpp"
 #include "output/run_folder.hpp"
-#include "run/compare.hpp"
-#include "run/measurement.hpp"
 #include "run/run_command.hpp"
-#include "run/sweep.hpp"
 #include "scene/scene.hpp"
 #include "version.hpp"
 

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <numbers>
 
+#include "commands/static.hpp"
 #include "run/run.hpp"
-#include "run/static.hpp"
 #include "scene/scene.hpp"
 #include "summary_checks.hpp"
 

@@ -1,4 +1,4 @@
-#include "run/study.hpp"
+#include "commands/study.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,10 +6,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "commands/cases.hpp"
+#include "commands/static.hpp"
 #include "output/json_file.hpp"
-#include "run/cases.hpp"
 #include "run/setup.hpp"
-#include "run/static.hpp"
 
 namespace bearingsim::app {
 namespace {
@@ -224,15 +224,7 @@ int run_study(const std::string& scene_path, const std::vector<std::string>& ove
   if (reference_code != exit_ok && cluster_rank().size == 1) return reference_code;
 
   // --- the runs --------------------------------------------------------------------------
-  CaseRunOptions run;
-  run.scene_path = scene_path;
-  run.overrides = overrides;
-  run.out_dir = options.out_dir;
-  run.quiet = options.quiet;
-  run.overwrite = options.overwrite;
-  run.jobs = options.jobs;
-  run.shard = options.shard;
-  run.label = "study";
+  const CaseRunOptions run = case_run_options(scene_path, overrides, options, "study");
   const std::vector<CaseResult> results = run_cases(run, cases);
   if (reference_code != exit_ok) return reference_code;
   if (!writes_table(run)) return first_failure(results);
