@@ -90,11 +90,11 @@ struct DiagnosisSettings {
   // The squared envelope |z|² (Randall and Antoni's recommendation: it weighs the impacts
   // above the noise between them), else |z|.
   bool squared_envelope = true;
-  // Against a baseline (docs/model.md §11.3): shaft is detected when it also rose rise_db
-  // over the baseline; a line of a defect that strikes (FTF, BPFO, BPFI, BSF, 2xBSF) when
-  // at least min_impacts impacts (excursions beyond everything the baseline showed, of the
-  // signal or of its band's squared envelope) are timed at it with a Rayleigh probability
-  // below impact_alpha / 2 (two tests).
+  // Against a baseline (docs/model.md §11.3): shaft is detected when it stands threshold_db
+  // and rose rise_db over the baseline (no harmonic asked for); a line of a defect that strikes
+  // (FTF, BPFO, BPFI, BSF, 2xBSF) when at least min_impacts impacts (excursions beyond everything
+  // the baseline showed, of the signal or of its band's squared envelope) are timed at it with a
+  // Rayleigh probability below impact_alpha / 2 (two tests).
   double rise_db = 6.0;
   int min_impacts = 5;
   double impact_alpha = 1e-3;
@@ -144,14 +144,19 @@ Diagnosis diagnose(std::span<const double> samples, double rate_hz, const Bearin
 std::vector<double> impact_times(std::span<const double> samples, double rate_hz, double threshold,
                                  int sign = +1);
 
+// One time per event: of impacts that follow each other within `dead_s`, only the first (an
+// event's ringing or chatter crosses a threshold several times, in the same phase of any
+// line, which the Rayleigh test would count as independent strikes).
+std::vector<double> one_per_event(std::span<const double> times_s, double dead_s);
+
 // The mean of each run of `window` consecutive samples (n − window + 1 of them; the samples
 // themselves for window ≤ 1); a run holding a non-finite sample (an open circuit) is infinite.
 std::vector<double> moving_average(std::span<const double> samples, std::size_t window);
 
 // The impacts' timing against one line: the largest resultant over f in
 // f0 ± max(tolerance·f0, 1/span) in steps of a twentieth of 1/span, and its
-// Rayleigh probability (Zar's approximation). Not timed when span·f0 ≤ 1 (the scan would
-// reach 0 Hz, where any times are in phase; docs/model.md §11.3).
+// Rayleigh probability (Zar's approximation); the scan stays above 1/span. Not timed when
+// span·f0 ≤ 1 (the scan would reach 0 Hz, where any times are in phase; docs/model.md §11.3).
 ImpactTiming impact_timing(std::span<const double> times_s, double expected_hz, double tolerance);
 
 // The diagnosis against a baseline (the same bearing, load and speed without the fault;
