@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "electrics/backend.hpp"
+#include "mechanics/integrators/interrupt.hpp"
 #include "output/json_file.hpp"
 #include "output/run_folder.hpp"
 #include "run/build.hpp"
@@ -37,6 +38,7 @@ std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) {
   g_signal.store(sig);
   electrics::request_interrupt();  // a solve in an external process stops too
+  mechanics::request_interrupt();  // and a long CVODE step
 }
 
 // Installs SIGINT/SIGTERM handlers for the run's lifetime: the loop then stops cleanly and
@@ -47,6 +49,7 @@ struct SignalGuard {
   SignalGuard() {
     g_signal.store(0);
     electrics::clear_interrupt();
+    mechanics::clear_interrupt();
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
@@ -97,6 +100,9 @@ class RunLoop {
       if (schedule_.records_at(step + 1)) model_.request_recording();
       try {
         integrator_.step(model_);
+      } catch (const mechanics::Interrupted&) {  // a signal, inside a long CVODE step
+        result_.status = "interrupted";
+        break;
       } catch (const std::runtime_error& e) {
         // A solver failure: one line for stderr and the summary, its full text in run.log.
         result_.error = "solver: " + output::condense_to_run_log(out_dir_, e.what());

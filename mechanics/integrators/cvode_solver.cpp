@@ -1,5 +1,7 @@
 #include "mechanics/integrators/cvode_solver.hpp"
 
+#include "mechanics/integrators/interrupt.hpp"
+
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -9,6 +11,7 @@
 
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace bearingsim::mechanics {
@@ -27,6 +30,10 @@ struct CvodeSolver::Impl {
 
   static int evaluate(double t, N_Vector y, N_Vector ydot, void* data) {
     auto* self = static_cast<Impl*>(data);
+    if (interrupt_requested()) {  // unrecoverable: CVode returns at once
+      self->interrupted = true;
+      return -1;
+    }
     try {
       self->rhs(t, {N_VGetArrayPointer(y), self->n}, {N_VGetArrayPointer(ydot), self->n});
       return 0;
@@ -44,6 +51,7 @@ struct CvodeSolver::Impl {
     }
   }
   int root_count = 0;
+  bool interrupted = false;  // the last failure was interrupt_requested()
   // CVODE's own messages (it would print them to stderr): kept for the exception's text.
   std::string messages;
   static void collect(int /*code*/, const char* module, const char* function, char* msg,
@@ -165,6 +173,11 @@ void CvodeSolver::set_stop_time(double t) {
 CvodeSolver::Outcome CvodeSolver::advance(double tout, std::span<double> y, double& t_reached) {
   Impl& s = *impl_;
   const int flag = CVode(s.cvode, tout, s.y, &t_reached, CV_NORMAL);
+  if (flag < 0 && s.interrupted) {
+    s.interrupted = false;
+    s.messages.clear();
+    throw Interrupted("CVODE: interrupted at t = " + std::to_string(t_reached) + " s");
+  }
   if (flag < 0) {
     // First line: what failed; then CVODE's own account (the run writes it to run.log).
     std::string what = std::string("CVODE: CVode failed (") + flag_name(flag) +

@@ -77,10 +77,20 @@ void CvodeIntegrator::step(BearingModel& system) {
   const long long next_step = system.steps() + 1;
   const double tout = step_time(next_step);
   const bool window_end = window_steps_ > 0 && (next_step - start_step_) % window_steps_ == 0;
+  // y_ holds the last state the solver accepted; a failed or interrupted advance leaves the
+  // model at a trial state of its right-hand side, so it is put back there.
+  double accepted = system.time();
   for (;;) {
     double reached = tout;
-    const auto outcome = solver_->advance(tout, y_, reached);
+    CvodeSolver::Outcome outcome;
+    try {
+      outcome = solver_->advance(tout, y_, reached);
+    } catch (...) {
+      ode_->ode_set_state(accepted, y_);
+      throw;
+    }
     ode_->ode_set_state(reached, y_);
+    accepted = reached;
     if (outcome == CvodeSolver::Outcome::reached) break;
     // A contact closed or opened at `reached`: CVODE restarts there with the new form.
     ++contact_events_;

@@ -325,6 +325,40 @@ TEST(Cli, InterruptWhileNgspiceBatchHangsEndsAtOnce) {
   fs::remove_all(out);
 }
 
+// SIGTERM inside one long CVODE step (a step of 10 ms: ~10^4 internal steps, seconds of
+// CPU): the right-hand side stops the solver at once, the run ends interrupted (exit 130)
+// short of that step's end, and the record it keeps is the last accepted state.
+TEST(Cli, TermInsideALongCvodeStepStopsWithinIt) {
+  const fs::path out = fresh_dir("cvode_term");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stderr);
+    const std::string out_text = out.string();
+    ::execl(BEARINGSIM_CLI, BEARINGSIM_CLI, "run", "--quiet", "--set", "rings.particles=3000",
+            "--set", "time.integrator=\"cvode\"", "--set", "time.dt=1e-2", "--set",
+            "time.duration=0.04", "--set", "effects.electrical=false", "--out", out_text.c_str(),
+            nullptr);
+    ::_exit(127);
+  }
+  // The loop has started once the first frame (step 0) is in results.h5.
+  for (int i = 0; i < 2400 && !fs::exists(out / "results.h5"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  ASSERT_TRUE(fs::exists(out / "results.h5"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  std::ifstream in(out / "summary.json");
+  const json summary = json::parse(in);
+  EXPECT_EQ(summary["status"], "interrupted");
+  // Before, the step ran to its end (0.01 s) and the loop saw the signal only then.
+  EXPECT_LT(summary["time"]["simulated_s"].get<double>(), 0.01);
+  EXPECT_EQ(summary["time"]["steps"].get<double>(), 0.0);
+  fs::remove_all(out);
+}
+
 TEST(Cli, MissingBackendIsBadInputNamingIt) {
   const fs::path out = fresh_dir("backend_missing");
   // ngspice-batch with no ngspice on the PATH: refused before anything is written.
