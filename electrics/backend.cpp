@@ -92,21 +92,6 @@ double resistance_between(Backend& backend, const Network& network, std::string_
   return resistance_between(backend, network, network.node(a), network.node(b));
 }
 
-namespace {
-std::atomic<bool> g_interrupt{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "a signal handler sets it");
-}  // namespace
-
-void request_interrupt() noexcept {
-  g_interrupt.store(true);
-}
-void clear_interrupt() noexcept {
-  g_interrupt.store(false);
-}
-bool interrupt_requested() noexcept {
-  return g_interrupt.load();
-}
-
 std::complex<double> impedance_between(Backend& backend, const Network& network, NodeId a, NodeId b,
                                        double frequency_hz) {
   network.node_name(a);

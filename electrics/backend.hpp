@@ -149,13 +149,9 @@ class Backend {
 };
 
 // --- interruption ---------------------------------------------------------------------
-
-// Asks a running solve to stop (async-signal-safe: for a SIGINT handler): an `ngspice -b`
-// child is killed at once and its solve throws BackendError("... interrupted"), instead of
-// waiting for it to finish or time out. It holds until clear_interrupt().
-void request_interrupt() noexcept;
-void clear_interrupt() noexcept;
-bool interrupt_requested() noexcept;
+// support::request_interrupt() (support/interrupt.hpp, the run's SIGINT/SIGTERM handler) asks
+// a running solve to stop: an `ngspice -b` child is killed at once and its solve throws
+// BackendError("... interrupted"), instead of waiting for it to finish or time out.
 
 // --- registry (LAMMPS style: a factory per name, instances built from a string) -------
 

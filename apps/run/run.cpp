@@ -12,7 +12,6 @@
 #include <sstream>
 
 #include "electrics/backend.hpp"
-#include "mechanics/integrators/interrupt.hpp"
 #include "output/json_file.hpp"
 #include "output/run_folder.hpp"
 #include "run/build.hpp"
@@ -23,6 +22,7 @@
 #include "run/schedule.hpp"
 #include "scene/catalogue.hpp"
 #include "summary/sections.hpp"
+#include "support/interrupt.hpp"
 
 namespace bearingsim::app {
 namespace {
@@ -37,8 +37,8 @@ double seconds_since(Clock::time_point start) {
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) {
   g_signal.store(sig);
-  electrics::request_interrupt();  // a solve in an external process stops too
-  mechanics::request_interrupt();  // and a long CVODE step
+  // A solve in an external process stops too, and a long CVODE step.
+  support::request_interrupt();
 }
 
 // Installs SIGINT/SIGTERM handlers for the run's lifetime: the loop then stops cleanly and
@@ -48,8 +48,7 @@ struct SignalGuard {
   }, old_term{};
   SignalGuard() {
     g_signal.store(0);
-    electrics::clear_interrupt();
-    mechanics::clear_interrupt();
+    support::clear_interrupt();
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);

@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "electrics/ngspice/ngspice_deck.hpp"
+#include "support/interrupt.hpp"
 
 extern char** environ;
 
@@ -108,7 +109,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const fs::path& 
     const pid_t done = ::waitpid(pid, &status, WNOHANG);
     if (done == pid) break;
     if (done < 0 && errno != EINTR) fail("waitpid failed: " + std::string(std::strerror(errno)));
-    if (interrupt_requested()) {  // SIGINT: not a moment longer
+    if (support::interrupt_requested()) {  // SIGINT: not a moment longer
       ::kill(-pid, SIGKILL);
       ::waitpid(pid, &status, 0);
       fail("interrupted: ngspice was stopped");

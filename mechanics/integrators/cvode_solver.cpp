@@ -1,6 +1,6 @@
 #include "mechanics/integrators/cvode_solver.hpp"
 
-#include "mechanics/integrators/interrupt.hpp"
+#include "support/interrupt.hpp"
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -30,7 +30,7 @@ struct CvodeSolver::Impl {
 
   static int evaluate(double t, N_Vector y, N_Vector ydot, void* data) {
     auto* self = static_cast<Impl*>(data);
-    if (interrupt_requested()) {  // unrecoverable: CVode returns at once
+    if (support::interrupt_requested()) {  // unrecoverable: CVode returns at once
       self->interrupted = true;
       return -1;
     }
@@ -51,7 +51,7 @@ struct CvodeSolver::Impl {
     }
   }
   int root_count = 0;
-  bool interrupted = false;  // the last failure was interrupt_requested()
+  bool interrupted = false;  // the last failure was an interrupt request
   // CVODE's own messages (it would print them to stderr): kept for the exception's text.
   std::string messages;
   static void collect(int /*code*/, const char* module, const char* function, char* msg,

@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 
 namespace bearingsim::mechanics {
@@ -20,6 +21,12 @@ struct CvodeOptions {
   // jump; their error acts on the motion only while they stick.
   double spring_absolute_tolerance = 1e-9;
   double max_step = 0.0;  // [s]; 0 = no limit
+};
+
+// An advance stopped by support::request_interrupt() (the run's signal handler, docs/model.md
+// §5.3): CVODE's right-hand side fails at once, the solver is left at its last accepted state.
+struct Interrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 class CvodeSolver {
