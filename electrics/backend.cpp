@@ -1,7 +1,5 @@
 #include "electrics/backend.hpp"
 
-#include <atomic>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
