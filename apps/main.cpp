@@ -5,10 +5,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <iomanip>
 #include <iostream>
 #include <optional>
-#include <sstream>
 #include <vector>
 
 #include "commands/calibrate.hpp"
@@ -316,11 +314,9 @@ int cases_command(const CliOptions& o, bool is_study) {
 int netlist_command(CliOptions o) {
   if (!(o.netlist_at >= 0.0)) return fail(app::exit_bad_input, "--at must be >= 0");
   bearingsim::output::check_output_file(o.netlist_out, "--out");
-  {
-    std::ostringstream duration;  // every digit: std::to_string would write 1e-7 as 0.000000
-    duration << std::setprecision(17) << std::max(o.netlist_at, 1e-12);
-    o.overrides.push_back("time.duration=" + duration.str());
-  }
+  // Every digit: std::to_string would write 1e-7 as 0.000000.
+  const std::string at = app::toml_float(o.netlist_at);
+  o.overrides.push_back("time.duration=" + app::toml_float(std::max(o.netlist_at, 1e-12)));
   const app::Scene scene = app::Scene::load(o.scene_path, o.overrides);
   // The run's own output is a by-product here: it goes to a scratch folder, and so does the
   // netlist until the run has completed; --out is written only then, whole (a failed run
@@ -342,8 +338,7 @@ int netlist_command(CliOptions o) {
     throw;
   }
   if (outcome.status != "complete")
-    return fail(outcome.exit_code, "netlist: no netlist for --at " + std::to_string(o.netlist_at) +
-                                       " s: " + outcome.error +
+    return fail(outcome.exit_code, "netlist: no netlist for --at " + at + " s: " + outcome.error +
                                        " (the run's folder: " + scratch.string() + ")");
   // Only a failed run's folder is kept (above); this one goes on every way out from here.
   struct RemovedAtExit {
@@ -355,13 +350,13 @@ int netlist_command(CliOptions o) {
   } remove_scratch{scratch};
   const bool have_netlist = std::filesystem::exists(scratch_netlist);
   if (outcome.settled)
-    return fail(app::exit_bad_input, "netlist: --at " + std::to_string(o.netlist_at) +
+    return fail(app::exit_bad_input, "netlist: --at " + at +
                                          " s lies past where the run "
                                          "settled (time.stop_when_settled, t = " +
-                                         std::to_string(outcome.end_time) +
+                                         app::toml_float(outcome.end_time) +
                                          " s): no netlist written");
   if (!have_netlist)
-    return fail(app::exit_bad_input, "netlist: --at " + std::to_string(o.netlist_at) +
+    return fail(app::exit_bad_input, "netlist: --at " + at +
                                          " s comes before the run's first electrical sample: "
                                          "no netlist written");
   // Beside --out first, then renamed over it: never a half-written netlist.

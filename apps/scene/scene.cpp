@@ -174,18 +174,6 @@ void collect(const toml::table& table, const std::string& prefix, const std::str
   }
 }
 
-// The shortest decimal that reads back as the same double (std::to_chars), as a TOML float:
-// "0.3", not "0.29999999999999999"; "26100.0", not "26100".
-std::string toml_float(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
-  std::string text(buffer, end);
-  if (text.find_first_of(".eE") == std::string::npos) text += ".0";
-  return text;
-}
-
 std::string toml_literal(const SceneValue& v) {
   std::ostringstream os;
   std::visit(
@@ -210,6 +198,18 @@ std::string toml_literal(const SceneValue& v) {
 }
 
 }  // namespace
+
+// The shortest decimal that reads back as the same double (std::to_chars), as a TOML float:
+// "0.3", not "0.29999999999999999"; "26100.0", not "26100".
+std::string toml_float(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
+  std::string text(buffer, end);
+  if (text.find_first_of(".eE") == std::string::npos) text += ".0";
+  return text;
+}
 
 const std::vector<KeySpec>& scene_keys() {
   static const std::vector<KeySpec> keys = make_keys();

@@ -55,6 +55,10 @@ void check_limits(const KeySpec& spec, double value, const std::string& where);
 void check_limits(const std::string& key, double value, const std::string& where);
 
 const std::vector<KeySpec>& scene_keys();
+
+// The shortest decimal that reads back as the same double, as a TOML float ("1e-07",
+// "0.3", "26100.0"): for values written into a scene or an override.
+std::string toml_float(double x);
 // The keys whose default is a physical model, with the paper's choice (a TOML literal) that
 // `scene.models = "paper"` makes their default instead.
 const std::map<std::string, std::string>& paper_model_defaults();
